@@ -1,0 +1,5 @@
+import sys
+
+from ptetc_fdm.cli import main
+
+sys.exit(main())

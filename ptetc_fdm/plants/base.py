@@ -1,0 +1,46 @@
+"""The plant interface: what the simulation loop and the controller may rely on.
+
+A plant steps N UAVs at once with a fixed step ``dt``. The observation it
+returns is an (N, 15) array: the 12 states of :mod:`ptetc_fdm.model` (position
+in NED metres, body velocity, Euler angles, body rates) followed by V, alpha,
+beta. Inputs are thrust (N,) in N, surfaces (N, 3) in rad (aileron, elevator,
+rudder), and the disturbances d_v (N, 3) in m/s^2 and d_w (N, 3) in rad/s^2
+of eq. (1), held constant over the step.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+import numpy as np
+
+from ptetc_fdm.model import AIR_NAMES, STATE_NAMES, VEL, air_data
+
+OBS_NAMES = STATE_NAMES + AIR_NAMES
+
+
+def observe(x: np.ndarray) -> np.ndarray:
+    """(N, 12) state -> (N, 15) observation with V, alpha, beta appended."""
+    speed, alpha, beta = air_data(x[:, VEL])
+    return np.column_stack((x, speed, alpha, beta))
+
+
+class Plant(ABC):
+    """N UAVs stepped together. ``input_delay_steps`` is how many steps pass
+    before an input first changes the returned state (0: x[k+1] = f(x[k], u[k]))."""
+
+    n_uav: int
+    dt: float
+    input_delay_steps: int = 0
+
+    @abstractmethod
+    def reset(self, x0: np.ndarray, thrust: np.ndarray, surfaces: np.ndarray) -> np.ndarray:
+        """Start from states x0 (N, 12) with the given inputs; returns the observation."""
+
+    @abstractmethod
+    def step(self, thrust: np.ndarray, surfaces: np.ndarray,
+             d_v: np.ndarray, d_w: np.ndarray) -> np.ndarray:
+        """Advance one step of dt; returns the observation (N, 15)."""
+
+    def close(self) -> None:
+        """Release resources."""

@@ -1,0 +1,201 @@
+"""Scenario files: YAML -> a validated, immutable Scenario.
+
+Every error is a ConfigError naming the file, the field and what is wrong.
+Angles are written in degrees in the file and held in radians here.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from ptetc_fdm.aircraft import AIRCRAFT_DIR, coefficient_file
+from ptetc_fdm.errors import ConfigError
+
+DEG = math.pi / 180.0
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=False)
+
+
+class InitialState(_Strict):
+    """One UAV's initial state (Table 2). Position NED: x north, y east; altitude up."""
+
+    x_m: float = 0.0
+    y_m: float = 0.0
+    altitude_m: float = 100.0
+    V_mps: float = Field(gt=0.0, description="airspeed; must be > 0")
+    alpha_deg: float = 0.0
+    beta_deg: float = 0.0
+    phi_deg: float = 0.0
+    theta_deg: float = 0.0
+    psi_deg: float = 0.0
+    p_degps: float = 0.0
+    q_degps: float = 0.0
+    r_degps: float = 0.0
+
+    def state(self) -> np.ndarray:
+        """The 12-state vector of ptetc_fdm.model (SI, rad)."""
+        a, b = self.alpha_deg * DEG, self.beta_deg * DEG
+        u = self.V_mps * math.cos(a) * math.cos(b)
+        v = self.V_mps * math.sin(b)
+        w = self.V_mps * math.sin(a) * math.cos(b)
+        return np.array([
+            self.x_m, self.y_m, -self.altitude_m, u, v, w,
+            self.phi_deg * DEG, self.theta_deg * DEG, self.psi_deg * DEG,
+            self.p_degps * DEG, self.q_degps * DEG, self.r_degps * DEG,
+        ])
+
+
+class Step(_Strict):
+    t_s: float = Field(ge=0.0)
+    amplitude: float
+
+
+class Doublet(_Strict):
+    t_s: float = Field(ge=0.0)
+    width_s: float = Field(gt=0.0, description="duration of each half")
+    amplitude: float
+
+
+class InputChannel(_Strict):
+    """A constant plus steps and doublets, in the channel's unit (N or deg)."""
+
+    trim: float = 0.0
+    steps: tuple[Step, ...] = ()
+    doublets: tuple[Doublet, ...] = ()
+
+
+class OpenLoop(_Strict):
+    """Open-loop input profile, the same for every UAV.
+
+    ``ramp_s`` is the rise time of every step edge (a raised-cosine ramp);
+    0 gives ideal steps.
+    """
+
+    ramp_s: float = Field(default=0.0, ge=0.0)
+    thrust_N: InputChannel = InputChannel()
+    aileron_deg: InputChannel = InputChannel()
+    elevator_deg: InputChannel = InputChannel()
+    rudder_deg: InputChannel = InputChannel()
+
+
+class CrossCheck(_Strict):
+    """Tolerances of the cross-check: NESC delta% per state, default for all."""
+
+    tolerance_pct: float = Field(default=0.1, gt=0.0)
+    per_state_pct: dict[str, float] = {}
+
+
+class Scenario(_Strict):
+    name: str
+    description: str = ""
+    aircraft: str = "ptetc_uav"
+    rate_convention: Literal["per_rad_s", "nondimensional"] | None = None
+    plant: Literal["analytic", "jsbsim"] = "analytic"
+    environment: Literal["matched", "standard"] = "matched"
+    dt_s: float = Field(gt=0.0)
+    duration_s: float = Field(gt=0.0)
+    seed: int = 0
+    log_every: int = Field(default=1, ge=1, description="log every k-th step")
+    uavs: tuple[InitialState, ...] = Field(min_length=1)
+    open_loop: OpenLoop | None = None
+    crosscheck: CrossCheck = CrossCheck()
+    controller: dict[str, Any] | None = None
+
+    #: Set by load(): where the file came from (for error messages).
+    source: str = Field(default="<memory>", exclude=True)
+
+    @field_validator("aircraft")
+    @classmethod
+    def _aircraft_exists(cls, name: str) -> str:
+        if not coefficient_file(name).is_file():
+            raise ValueError(f"aircraft folder {AIRCRAFT_DIR.name}/{name}/ with coefficients.yaml not found")
+        return name
+
+    @model_validator(mode="after")
+    def _steps_fit(self):
+        if self.dt_s > self.duration_s:
+            raise ValueError("dt_s must not exceed duration_s")
+        return self
+
+    @property
+    def n_uav(self) -> int:
+        return len(self.uavs)
+
+    @property
+    def n_steps(self) -> int:
+        return int(round(self.duration_s / self.dt_s))
+
+    def time_grid(self) -> np.ndarray:
+        """t_k = k dt for k = 0..n_steps."""
+        return np.arange(self.n_steps + 1) * self.dt_s
+
+    def initial_states(self) -> np.ndarray:
+        """(N, 12) initial states in SI."""
+        return np.stack([u.state() for u in self.uavs])
+
+    def with_changes(self, **changes) -> "Scenario":
+        """A copy with top-level fields replaced (validated again)."""
+        data = self.model_dump()
+        data.update(changes)
+        return _validate(data, self.source)
+
+
+def load(path: str | Path) -> Scenario:
+    """Read and validate a scenario file; raises ConfigError on any problem."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(path, "", "scenario file not found")
+    try:
+        raw = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(exc, "problem", None) or "invalid YAML"
+        raise ConfigError(path, "", f"YAML syntax error{where}: {problem}") from None
+    if not isinstance(raw, dict):
+        raise ConfigError(path, "", "expected a mapping of scenario fields at the top level")
+    return _validate(raw, str(path))
+
+
+def _validate(raw: dict, source: str) -> Scenario:
+    try:
+        scenario = Scenario.model_validate(raw)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        raise ConfigError(source, _field_path(err["loc"]), _reason(err)) from None
+    return scenario.model_copy(update={"source": source})
+
+
+def _field_path(loc: tuple) -> str:
+    parts: list[str] = []
+    for item in loc:
+        if isinstance(item, int):
+            parts.append(f"[{item}]")
+        elif item in ("function-after", "function-before") or "[" in str(item):
+            continue
+        else:
+            parts.append(("." if parts else "") + str(item))
+    return "".join(parts) or "(top level)"
+
+
+def _reason(err: dict) -> str:
+    kind = err["type"]
+    if kind == "extra_forbidden":
+        return "unknown key"
+    if kind == "missing":
+        return "required field is missing"
+    msg = err["msg"]
+    if msg.startswith("Value error, "):
+        msg = msg[len("Value error, "):]
+    if "input" in err and not isinstance(err["input"], (dict, list, tuple)):
+        shown = repr(err["input"])
+        return f"{msg} (got {shown[:60]})"
+    return msg
