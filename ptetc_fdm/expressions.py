@@ -416,7 +416,7 @@ class _Parser:
         tok = self.peek()
         if tok[0] != "end":
             prev = self.tokens[self.i - 1]
-            if prev[0] in ("num",) and (tok[0] == "name" or tok[1] == "("):
+            if prev[0] == "num" and tok[0] == "name":
                 self.fail(tok, f"unexpected {tok[1]!r} (write {prev[1]}*{tok[1]})")
             self.fail(tok)
         return node
@@ -455,7 +455,9 @@ class _Parser:
         tok = self.take()
         kind, value, col = tok
         if kind == "num":
-            return _fold(value)
+            if not math.isfinite(float(value)):
+                raise ExpressionError(f"the number {value} is too large in {self.text!r}")
+            return _Const(float(value))
         if kind == "op" and value == "(":
             node = self.expr()
             self.expect(")")
@@ -553,7 +555,7 @@ class TimeFunction:
         return f"TimeFunction({self.text!r}{extra})"
 
 
-MAX_LENGTH = 2000
+MAX_LENGTH = 1000
 
 
 def parse(spec, name: str = "", scale: float = 1.0) -> TimeFunction:
