@@ -1,0 +1,399 @@
+"""JSBSimPlant: N JSBSim FDMs (one FGFDMExec per UAV) behind the Plant interface.
+
+The aircraft is ``<root>/aircraft/<aircraft>/<aircraft>.xml``, written from the
+coefficient table by :mod:`ptetc_fdm.jsbsim_xml`. Inputs go in through the
+model's ``ptetc/*`` properties (SI), states come back through cached property
+nodes and are converted to SI in the layout of :mod:`ptetc_fdm.model`.
+
+Frame order: JSBSim's ``run()`` first propagates the state with the derivatives
+of the previous frame, then evaluates the models at the new state. An input
+written before step k therefore first changes the state returned by step k+1:
+``input_delay_steps = 1`` (a plant stepping x[k+1] = f(x[k], u[k]) compares
+with this one when fed the input one step earlier).
+
+Environments (``environment`` sets the defaults; each effect has its own knob):
+
+=========  ===========================  =====================================
+knob       "matched"                    "standard"
+=========  ===========================  =====================================
+density    "table": rho of the table    "standard": 1976 US standard atmosphere
+gravity    "flat": a non-rotating       "wgs84": the WGS84 ellipsoid with J2
+           sphere of radius 6.4e8 m,    (JSBSim's default planet)
+           g = table g at
+           ``planet_ref_altitude_m``
+rotation   False                        True (7.292115e-5 rad/s)
+integrators MATCHED_INTEGRATORS (AB3 x4) JSBSim's defaults (untouched)
+substeps   4 (JSBSim at dt/4)           1
+restart    True                         False
+=========  ===========================  =====================================
+
+``integrators``: "env" (the column above), None (JSBSim's defaults), four names
+or codes (rate rot, rate trans, position rot, position trans) or a mapping
+property -> name. ``restart``: after a change of thrust or surfaces the rate
+integrators are restarted (Euler, AB2, AB3) so that the jump is integrated as
+a zero-order hold, like the analytic plant's RK4 does; see docs/jsbsim.md for
+the measured effect of each choice.
+
+``gravity="flat"`` with ``rotation=True`` is refused: spinning a 6.4e8 m
+planet at the Earth's rate would make a centrifugal acceleration of 3.4 m/s^2.
+
+Positions: each UAV starts at (``latitude_deg``, ``longitude_deg``, altitude
+-z0); the position returned is x0 plus the displacement from the start in the
+Cartesian NED frame of the start point (JSBSim's position/from-start-neu-*),
+so the columns compare with the analytic plant. V, alpha, beta are JSBSim's
+own (velocities/vt-fps, aero/alpha-rad, aero/beta-rad: the same definitions
+as model.air_data, and the values its aerodynamics used). phi and psi are
+unwrapped step to step (JSBSim reports psi in [0, 2 pi)), so angles are
+continuous like the analytic plant's.
+
+reset() sets the disturbances to zero (it takes none): a reference plant fed
+the input one step late must get zero disturbances on its first step.
+"""
+
+from __future__ import annotations
+
+import math
+import tempfile
+from pathlib import Path
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from ptetc_fdm.aircraft import DEFAULT_AIRCRAFT, PROJECT_ROOT, AircraftParams
+from ptetc_fdm.errors import ConfigError
+from ptetc_fdm.jsbsim_xml import (
+    DV,
+    DW,
+    KGM3_PER_SLUGFT3,
+    M_PER_FT,
+    SURFACES,
+    THRUST,
+    render_aircraft_xml,
+    render_planet_xml,
+)
+from ptetc_fdm.plants.base import Plant
+
+#: JSBSim integrator codes (FGPropagate::eIntegrateType).
+INTEGRATOR_CODES = {
+    "none": 0, "euler": 1, "trapezoidal": 2, "ab2": 3, "ab3": 4, "ab4": 5,
+    "buss1": 6, "buss2": 7, "local_linearization": 8, "ab5": 9,
+}
+INTEGRATOR_PROPERTIES = (
+    "simulation/integrator/rate/rotational",
+    "simulation/integrator/rate/translational",
+    "simulation/integrator/position/rotational",
+    "simulation/integrator/position/translational",
+)
+#: Integrators of the matched environment (rate rot, rate trans, pos rot, pos trans):
+#: chosen by the comparison with the RK4 analytic plant, see docs/jsbsim.md.
+MATCHED_INTEGRATORS = ("ab3", "ab3", "ab3", "ab3")
+#: JSBSim's own defaults, as read from a fresh FGFDMExec (for reference).
+JSBSIM_DEFAULT_INTEGRATORS = ("euler", "ab2", "euler", "ab3")
+
+#: Substeps per step in the matched environment (JSBSim runs at dt / substeps).
+MATCHED_SUBSTEPS = 4
+# Restart sequences: the lower-order Adams-Bashforth steps that lead up to each
+# multistep rate integrator after an input jump (codes of INTEGRATOR_CODES).
+_RESTART_LADDER = {1: [1], 2: [1, 2], 3: [1, 3], 4: [1, 3, 4], 5: [1, 3, 4, 5], 9: [1, 3, 4, 5, 9]}
+
+ENVIRONMENTS = ("matched", "standard")
+FLAT_PLANET_RADIUS_M = 6.4e8
+EARTH_ROTATION_RADPS = 7.292115e-5
+
+# Observation columns read from JSBSim, in OBS_NAMES order.
+_READ = (
+    "position/from-start-neu-n-ft", "position/from-start-neu-e-ft", "position/from-start-neu-u-ft",
+    "velocities/u-fps", "velocities/v-fps", "velocities/w-fps",
+    "attitude/phi-rad", "attitude/theta-rad", "attitude/psi-rad",
+    "velocities/p-rad_sec", "velocities/q-rad_sec", "velocities/r-rad_sec",
+    "velocities/vt-fps", "aero/alpha-rad", "aero/beta-rad",
+)
+_SCALE = np.array([M_PER_FT, M_PER_FT, -M_PER_FT, M_PER_FT, M_PER_FT, M_PER_FT,
+                   1.0, 1.0, 1.0, 1.0, 1.0, 1.0, M_PER_FT, 1.0, 1.0])
+_TWO_PI = 2.0 * math.pi
+_quiet = False
+
+
+def _silence_jsbsim() -> None:
+    """JSBSim's start-up banner and load messages: off (a process-wide JSBSim static)."""
+    global _quiet
+    if not _quiet:
+        import jsbsim
+        jsbsim.FGJSBBase().debug_lvl = 0
+        _quiet = True
+
+
+def _restart_sequence(code: int) -> list[int]:
+    if code not in _RESTART_LADDER:
+        raise ConfigError("JSBSimPlant", "restart",
+                          f"multistep restart needs Euler, trapezoidal or Adams-Bashforth rate integrators, got {code}")
+    return list(_RESTART_LADDER[code])
+
+
+def _integrator_code(value) -> int:
+    if isinstance(value, str):
+        try:
+            return INTEGRATOR_CODES[value.lower()]
+        except KeyError:
+            raise ConfigError("JSBSimPlant", "integrators",
+                              f"unknown integrator {value!r}; one of {sorted(INTEGRATOR_CODES)}") from None
+    return int(value)
+
+
+class JSBSimPlant(Plant):
+    """N UAVs, each its own JSBSim FGFDMExec, stepped at dt (optionally in substeps)."""
+
+    input_delay_steps = 1
+
+    def __init__(self, params: AircraftParams, n_uav: int, dt: float,
+                 environment: str = "matched", aircraft: str = DEFAULT_AIRCRAFT,
+                 root: str | Path = PROJECT_ROOT, *,
+                 density: str | None = None, gravity: str | None = None,
+                 rotation: bool | None = None,
+                 integrators: Sequence | Mapping | None | str = "env",
+                 substeps: int | None = None,
+                 restart: bool | None = None,
+                 latitude_deg: float = 0.0, longitude_deg: float = 0.0,
+                 planet_ref_altitude_m: float = 100.0):
+        import jsbsim
+
+        if environment not in ENVIRONMENTS:
+            raise ConfigError("JSBSimPlant", "environment", f"must be one of {ENVIRONMENTS}, got {environment!r}")
+        matched = environment == "matched"
+        self.density = density or ("table" if matched else "standard")
+        self.gravity = gravity or ("flat" if matched else "wgs84")
+        self.rotation = (not matched) if rotation is None else bool(rotation)
+        if self.density not in ("table", "standard"):
+            raise ConfigError("JSBSimPlant", "density", f"must be 'table' or 'standard', got {self.density!r}")
+        if self.gravity not in ("flat", "wgs84"):
+            raise ConfigError("JSBSimPlant", "gravity", f"must be 'flat' or 'wgs84', got {self.gravity!r}")
+        if self.gravity == "flat" and self.rotation:
+            raise ConfigError("JSBSimPlant", "rotation",
+                              "a rotating flat planet is not offered (centrifugal 3.4 m/s^2); use gravity='wgs84'")
+        if isinstance(integrators, str) and integrators == "env":
+            integrators = MATCHED_INTEGRATORS if matched else None
+        if isinstance(integrators, Mapping):
+            codes = {k: _integrator_code(v) for k, v in integrators.items()}
+        elif integrators is None:
+            codes = {}
+        else:
+            if len(integrators) != 4:
+                raise ConfigError("JSBSimPlant", "integrators",
+                                  "give 4 integrators: rate rot, rate trans, position rot, position trans")
+            codes = {k: _integrator_code(v) for k, v in zip(INTEGRATOR_PROPERTIES, integrators)}
+        substeps = int((MATCHED_SUBSTEPS if matched else 1) if substeps is None else substeps)
+        if substeps < 1:
+            raise ConfigError("JSBSimPlant", "substeps", f"must be >= 1, got {substeps}")
+
+        self.params = params
+        self.n_uav = int(n_uav)
+        self.dt = float(dt)
+        self.substeps = substeps
+        self.environment = environment
+        self.aircraft = aircraft
+        self.latitude_rad = math.radians(latitude_deg)
+        self.longitude_rad = math.radians(longitude_deg)
+
+        _silence_jsbsim()
+        root = Path(root)
+        model_xml = root / "aircraft" / aircraft / f"{aircraft}.xml"
+        wanted = render_aircraft_xml(params, name=aircraft)
+        with tempfile.TemporaryDirectory(prefix="ptetc_jsbsim_") as tmp:
+            tmp = Path(tmp)
+            if model_xml.is_file() and _body(model_xml.read_text()) == _body(wanted):
+                load_root, self.model_source = root, str(model_xml)
+            else:
+                # The committed model is not these parameters (e.g. another rate
+                # convention): fly a model generated from them instead.
+                gen = tmp / "aircraft" / aircraft / f"{aircraft}.xml"
+                gen.parent.mkdir(parents=True)
+                gen.write_text(wanted)
+                load_root, self.model_source = tmp, "generated from params"
+            planet = None
+            if self.gravity == "flat" or not self.rotation:
+                planet = tmp / "planet.xml"
+                planet.write_text(self.planet_xml(planet_ref_altitude_m))
+            self.fdms = []
+            for _ in range(self.n_uav):
+                fdm = jsbsim.FGFDMExec(str(load_root))
+                fdm.set_debug_level(0)
+                if planet is not None and not fdm.load_planet(str(planet), False):
+                    raise ConfigError(planet, "", "JSBSim could not load the planet")
+                if not fdm.load_model(aircraft):
+                    raise ConfigError(model_xml, "", "JSBSim could not load the aircraft")
+                fdm.set_dt(self.dt / substeps)
+                fdm.disable_output()        # no JSBSim output files: states are read from nodes
+                for prop, code in codes.items():
+                    fdm[prop] = code
+                self.fdms.append(fdm)
+        self.integrators = {p: self.fdms[0][p] for p in INTEGRATOR_PROPERTIES} if self.fdms else {}
+
+        # Cached nodes and bound methods: no string look-ups in step().
+        self._nodes = []
+        self._set, self._get, self._run = [], [], []
+        for fdm in self.fdms:
+            pm = fdm.get_property_manager()
+            inputs = [pm.get_node(p, False) for p in (THRUST,) + SURFACES + DV + DW]
+            reads = [pm.get_node(p, False) for p in _READ]
+            if any(n is None for n in inputs + reads):
+                missing = [p for p, n in zip((THRUST,) + SURFACES + DV + DW + _READ, inputs + reads) if n is None]
+                raise ConfigError(model_xml, "", f"JSBSim model lacks properties {missing}")
+            self._nodes.append((inputs, reads))
+            self._set.append(tuple(n.set_double_value for n in inputs))
+            self._get.append(tuple(n.get_double_value for n in reads))
+            self._run.append(fdm.run)
+            if self.density == "table":
+                pm.get_node("atmosphere/override/density", True).set_double_value(
+                    params.rho / KGM3_PER_SLUGFT3)
+        # Multistep restart after a change of thrust or surfaces (see step()).
+        self.restart = bool(matched if restart is None else restart)
+        self._restart_at = None
+        if self.restart:
+            base = (int(self.integrators[INTEGRATOR_PROPERTIES[0]]), int(self.integrators[INTEGRATOR_PROPERTIES[1]]))
+            seqs = [_restart_sequence(c) for c in base]
+            length = max(len(q) for q in seqs)
+            seqs = [q + [q[-1]] * (length - len(q)) for q in seqs]
+            self._restart_seq = list(zip(*seqs))
+            self._rate_set = [tuple(fdm.get_property_manager().get_node(p, False).set_double_value
+                                    for p in INTEGRATOR_PROPERTIES[:2]) for fdm in self.fdms]
+            self._restart_at = [len(self._restart_seq)] * self.n_uav
+            self._last_u = [None] * self.n_uav
+        self._scale_flat = np.tile(_SCALE, self.n_uav)
+        self._offset_flat = np.zeros(15 * self.n_uav)      # x0 - start position, per UAV
+        # Unwrapped phi and psi: flat indices and last values (phi_0, psi_0, phi_1, ...).
+        self._angle_idx = [15 * i + c for i in range(self.n_uav) for c in (6, 8)]
+        self._angles = [0.0] * (2 * self.n_uav)
+
+    # -- environment ----------------------------------------------------------------
+    def planet_xml(self, ref_altitude_m: float = 100.0) -> str:
+        """The <planet> file this plant loads (none is loaded for the rotating WGS84 Earth)."""
+        if self.gravity == "flat":
+            r = FLAT_PLANET_RADIUS_M
+            return render_planet_xml("ptetc_flat", r, r, 0.0,
+                                     self.params.g * (r + ref_altitude_m) ** 2, 0.0)
+        return render_planet_xml("ptetc_wgs84_still", None, None, 0.0, None, None)
+
+    # -- Plant interface --------------------------------------------------------------
+    def reset(self, x0, thrust, surfaces):
+        x0 = np.asarray(x0, dtype=float).reshape(self.n_uav, 12)
+        thrust = np.broadcast_to(np.asarray(thrust, dtype=float), (self.n_uav,))
+        surfaces = np.broadcast_to(np.asarray(surfaces, dtype=float), (self.n_uav, 3))
+        ft = 1.0 / M_PER_FT
+        flat = []
+        for i, fdm in enumerate(self.fdms):
+            x = x0[i]
+            fdm["ic/lat-geod-rad"] = self.latitude_rad
+            fdm["ic/long-gc-rad"] = self.longitude_rad
+            fdm["ic/h-sl-ft"] = -x[2] * ft
+            fdm["ic/phi-rad"] = x[6]
+            fdm["ic/theta-rad"] = x[7]
+            fdm["ic/psi-true-rad"] = x[8]
+            fdm["ic/u-fps"] = x[3] * ft
+            fdm["ic/v-fps"] = x[4] * ft
+            fdm["ic/w-fps"] = x[5] * ft
+            fdm["ic/p-rad_sec"] = x[9]
+            fdm["ic/q-rad_sec"] = x[10]
+            fdm["ic/r-rad_sec"] = x[11]
+            sets = self._set[i]
+            sets[0](float(thrust[i]))
+            for k in range(3):
+                sets[1 + k](float(surfaces[i, k]))
+                sets[4 + k](0.0)
+                sets[7 + k](0.0)
+            if not fdm.run_ic():
+                raise ConfigError("JSBSimPlant", "reset", f"JSBSim run_ic failed for UAV {i}")
+            fdm.set_sim_time(0.0)
+            row = [g() for g in self._get[i]]
+            flat.extend(row)
+            n0, e0, u0 = row[:3]
+            self._offset_flat[15 * i:15 * i + 3] = (x[0] - n0 * M_PER_FT, x[1] - e0 * M_PER_FT,
+                                                    x[2] + u0 * M_PER_FT)
+            self._angles[2 * i] = x[6]
+            self._angles[2 * i + 1] = x[8]
+            if self._restart_at is not None:
+                # run_ic() fills the history with the initial derivative: the first
+                # step is an Euler step, and measured against RK4 this start beats
+                # the restart ladder, so no ladder after reset.
+                self._restart_at[i] = len(self._restart_seq)
+                self._last_u[i] = (float(thrust[i]),) + tuple(float(v) for v in surfaces[i])
+        return self._observe(flat)
+
+    def step(self, thrust, surfaces, d_v, d_w):
+        if self._restart_at is not None:
+            return self._step_restart(thrust, surfaces, d_v, d_w)
+        flat = []
+        extend = flat.extend
+        pre = range(self.substeps - 1)
+        for run, s, gets, t, (a, e, r), (vx, vy, vz), (wx, wy, wz) in zip(
+                self._run, self._set, self._get,
+                thrust.tolist(), surfaces.tolist(), d_v.tolist(), d_w.tolist()):
+            for _ in pre:
+                run()
+            s[0](t); s[1](a); s[2](e); s[3](r)
+            s[4](vx); s[5](vy); s[6](vz)
+            s[7](wx); s[8](wy); s[9](wz)
+            run()
+            extend([g() for g in gets])
+        return self._observe(flat)
+
+    def _step_restart(self, thrust, surfaces, d_v, d_w):
+        """step() with the multistep restart after a change of thrust or surfaces.
+
+        JSBSim's Adams-Bashforth rate integrators keep the derivatives of past
+        frames; after an input jump they blend the old input in, which treats the
+        held input as if it had changed half a frame early. After a change, the
+        rate integrators are run as Euler, then AB2, then the configured one, so
+        that the jump is integrated as the zero-order hold it is.
+        """
+        flat = []
+        extend = flat.extend
+        last_pre = self.substeps - 1
+        seq = self._restart_seq
+        n_seq = len(seq)
+        restart, last_u = self._restart_at, self._last_u
+        for i, (run, s, gets, (set_rot, set_trans), t, (a, e, r), (vx, vy, vz), (wx, wy, wz)) in enumerate(zip(
+                self._run, self._set, self._get, self._rate_set,
+                thrust.tolist(), surfaces.tolist(), d_v.tolist(), d_w.tolist())):
+            k = restart[i]
+            for j in range(last_pre + 1):
+                if k < n_seq:
+                    set_rot(seq[k][0]); set_trans(seq[k][1])
+                    k += 1
+                if j == last_pre:
+                    s[0](t); s[1](a); s[2](e); s[3](r)
+                    s[4](vx); s[5](vy); s[6](vz)
+                    s[7](wx); s[8](wy); s[9](wz)
+                run()
+            u = (t, a, e, r)
+            if u != last_u[i]:      # the new input first acts in the next frame
+                last_u[i] = u
+                k = 0
+            restart[i] = k
+            extend([g() for g in gets])
+        return self._observe(flat)
+
+    def _observe(self, flat: list) -> np.ndarray:
+        """Raw JSBSim values (N*15, JSBSim units) -> (N, 15) SI observation."""
+        last = self._angles
+        for k, j in enumerate(self._angle_idx):      # unwrap phi and psi
+            v = flat[j]
+            d = v - last[k]
+            if d > math.pi or d < -math.pi:
+                v -= _TWO_PI * round(d / _TWO_PI)
+                flat[j] = v
+            last[k] = v
+        obs = np.array(flat)
+        obs *= self._scale_flat
+        obs += self._offset_flat
+        return obs.reshape(self.n_uav, 15)
+
+    def close(self) -> None:
+        self._set, self._get, self._run, self._nodes = [], [], [], []
+        self._rate_set = []
+        self.fdms = []
+
+
+def _body(xml_text: str) -> str:
+    """The model without its header comment (which names the source file)."""
+    head = xml_text.find("-->")
+    return xml_text[head + 3:] if head >= 0 else xml_text
