@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from ptetc_fdm.aircraft import AircraftParams
+from ptetc_fdm.jit import kernel
 
 STATE_NAMES = (
     "x_m", "y_m", "z_m", "u_mps", "v_mps", "w_mps",
@@ -24,6 +25,7 @@ AIR_NAMES = ("V_mps", "alpha_rad", "beta_rad")
 POS, VEL, ATT, RATE = slice(0, 3), slice(3, 6), slice(6, 9), slice(9, 12)
 
 
+@kernel
 def body_to_ned(att: np.ndarray) -> np.ndarray:
     """R1(phi): the ZYX body-to-NED rotation of eq. (2), shape (N, 3, 3)."""
     cf, sf = np.cos(att[:, 0]), np.sin(att[:, 0])
@@ -42,6 +44,7 @@ def body_to_ned(att: np.ndarray) -> np.ndarray:
     return r
 
 
+@kernel
 def euler_rate_matrix(att: np.ndarray) -> np.ndarray:
     """R2(phi) of eq. (3), with w = R2 phi_dot; shape (N, 3, 3)."""
     cf, sf = np.cos(att[:, 0]), np.sin(att[:, 0])
@@ -56,6 +59,7 @@ def euler_rate_matrix(att: np.ndarray) -> np.ndarray:
     return r
 
 
+@kernel
 def euler_rate_matrix_inv(att: np.ndarray) -> np.ndarray:
     """R2(phi)^-1, so that phi_dot = R2^-1 w (eq. 1); singular at theta = +-90 deg."""
     cf, sf = np.cos(att[:, 0]), np.sin(att[:, 0])
@@ -71,6 +75,7 @@ def euler_rate_matrix_inv(att: np.ndarray) -> np.ndarray:
     return r
 
 
+@kernel
 def wind_to_body(alpha: np.ndarray, beta: np.ndarray) -> np.ndarray:
     """R3(alpha, beta)^T of eq. (6): wind-axes vectors to body axes, shape (N, 3, 3)."""
     ca, sa = np.cos(alpha), np.sin(alpha)
@@ -88,6 +93,7 @@ def wind_to_body(alpha: np.ndarray, beta: np.ndarray) -> np.ndarray:
     return r
 
 
+@kernel
 def matvec(a: np.ndarray, x: np.ndarray) -> np.ndarray:
     """Batched a @ x for a (N, 3, 3) and x (N, 3)."""
     y = np.empty_like(x)
@@ -96,6 +102,16 @@ def matvec(a: np.ndarray, x: np.ndarray) -> np.ndarray:
     return y
 
 
+@kernel
+def const_matvec(a: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """a @ x[i] for one (3, 3) matrix a and x (N, 3)."""
+    y = np.empty_like(x)
+    for k in range(3):
+        y[:, k] = a[k, 0] * x[:, 0] + a[k, 1] * x[:, 1] + a[k, 2] * x[:, 2]
+    return y
+
+
+@kernel
 def matTvec(a: np.ndarray, x: np.ndarray) -> np.ndarray:
     """Batched a^T @ x for a (N, 3, 3) and x (N, 3)."""
     y = np.empty_like(x)
@@ -104,6 +120,7 @@ def matTvec(a: np.ndarray, x: np.ndarray) -> np.ndarray:
     return y
 
 
+@kernel
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Row-wise a x b for (N, 3) arrays."""
     c = np.empty_like(a)
@@ -113,6 +130,7 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return c
 
 
+@kernel
 def air_data(vel: np.ndarray):
     """V = |v|, alpha = atan2(w, u), beta = asin(v / V) (below eq. 6); each (N,)."""
     speed = np.sqrt(vel[:, 0] ** 2 + vel[:, 1] ** 2 + vel[:, 2] ** 2)
@@ -120,17 +138,22 @@ def air_data(vel: np.ndarray):
     beta = np.arcsin(vel[:, 1] / speed)
     return speed, alpha, beta
 
-
+@kernel
 def inertia(p: AircraftParams) -> np.ndarray:
     """J of eq. (4): products of inertia enter negated, J13 = J31 = -Jxz."""
-    return np.array([[p.Jx, 0.0, -p.Jxz], [0.0, p.Jy, 0.0], [-p.Jxz, 0.0, p.Jz]])
+    j = np.zeros((3, 3))
+    j[0, 0], j[1, 1], j[2, 2] = p.Jx, p.Jy, p.Jz
+    j[0, 2] = j[2, 0] = -p.Jxz
+    return j
 
 
+@kernel
 def dynamic_pressure(p: AircraftParams, speed: np.ndarray) -> np.ndarray:
     """qbar = rho V^2 / 2 (Pa)."""
     return 0.5 * p.rho * speed**2
 
 
+@kernel
 def rate_factors(p: AircraftParams, speed: np.ndarray):
     """Multipliers of p, r and of q in the rate terms: 1 (Table 1 units) or b/2V, cbar/2V."""
     if p.nondim_rates > 0.5:
@@ -139,6 +162,7 @@ def rate_factors(p: AircraftParams, speed: np.ndarray):
     return one, one
 
 
+@kernel
 def aero_force_coefficients(p: AircraftParams, alpha: np.ndarray, beta: np.ndarray):
     """C_D, C_Y, C_L of eq. (6) from Table 1: CD0, CYbeta beta, CL0 + CLalpha alpha."""
     cd = p.CD0 + 0.0 * alpha
@@ -147,6 +171,7 @@ def aero_force_coefficients(p: AircraftParams, alpha: np.ndarray, beta: np.ndarr
     return cd, cy, cl
 
 
+@kernel
 def aero_moment_coefficients(p: AircraftParams, speed, alpha, beta, rates):
     """C_l, C_m, C_n of eq. (8) without the control part (that is C delta, eq. 5)."""
     f_lat, f_lon = rate_factors(p, speed)
@@ -157,6 +182,7 @@ def aero_moment_coefficients(p: AircraftParams, speed, alpha, beta, rates):
     return c_l, c_m, c_n
 
 
+@kernel
 def aero_force(p: AircraftParams, speed, alpha, beta) -> np.ndarray:
     """F = qbar S R3^T [-C_D, C_Y, -C_L] of eq. (6): body-axis aerodynamic force (N), (N, 3)."""
     cd, cy, cl = aero_force_coefficients(p, alpha, beta)
@@ -168,6 +194,7 @@ def aero_force(p: AircraftParams, speed, alpha, beta) -> np.ndarray:
     return matvec(wind_to_body(alpha, beta), wind)
 
 
+@kernel
 def aero_moment(p: AircraftParams, speed, alpha, beta, rates) -> np.ndarray:
     """N = qbar S [b C_l, cbar C_m, b C_n] of eq. (8): body moment without controls (N m), (N, 3)."""
     c_l, c_m, c_n = aero_moment_coefficients(p, speed, alpha, beta, rates)
@@ -179,6 +206,7 @@ def aero_moment(p: AircraftParams, speed, alpha, beta, rates) -> np.ndarray:
     return mom
 
 
+@kernel
 def control_matrix(p: AircraftParams, speed: np.ndarray) -> np.ndarray:
     """C of eq. (5), columns (aileron, elevator, rudder): moment per rad of surface, (N, 3, 3)."""
     qs = dynamic_pressure(p, speed) * p.S
@@ -191,26 +219,26 @@ def control_matrix(p: AircraftParams, speed: np.ndarray) -> np.ndarray:
     return c
 
 
+@kernel
 def state_derivative(p: AircraftParams, j_inv: np.ndarray, x: np.ndarray, thrust: np.ndarray,
                      surfaces: np.ndarray, d_v: np.ndarray, d_w: np.ndarray) -> np.ndarray:
     """Eq. (1): time derivative of the (N, 12) state for thrust (N,), surfaces (N, 3),
     disturbances d_v (N, 3) in m/s^2 and d_w (N, 3) in rad/s^2."""
-    vel, att, w = x[:, VEL], x[:, ATT], x[:, RATE]
+    vel, att, w = x[:, 3:6], x[:, 6:9], x[:, 9:12]
     speed, alpha, beta = air_data(vel)
     r1 = body_to_ned(att)
     xdot = np.empty_like(x)
-    xdot[:, POS] = matvec(r1, vel)
+    xdot[:, 0:3] = matvec(r1, vel)
 
     grav = np.zeros_like(vel)
     grav[:, 2] = p.g
     force = aero_force(p, speed, alpha, beta)
     force[:, 0] += thrust
-    xdot[:, VEL] = -cross(w, vel) + matTvec(r1, grav) + force / p.m + d_v
+    xdot[:, 3:6] = -cross(w, vel) + matTvec(r1, grav) + force / p.m + d_v
 
-    xdot[:, ATT] = matvec(euler_rate_matrix_inv(att), w)
+    xdot[:, 6:9] = matvec(euler_rate_matrix_inv(att), w)
 
-    jmat = inertia(p)
-    jw = w @ jmat.T
+    jw = const_matvec(inertia(p), w)
     moment = -cross(w, jw) + aero_moment(p, speed, alpha, beta, w) + matvec(control_matrix(p, speed), surfaces)
-    xdot[:, RATE] = moment @ j_inv.T + d_w
+    xdot[:, 9:12] = const_matvec(j_inv, moment) + d_w
     return xdot

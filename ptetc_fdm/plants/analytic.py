@@ -5,10 +5,12 @@ from __future__ import annotations
 import numpy as np
 
 from ptetc_fdm.aircraft import AircraftParams
+from ptetc_fdm.jit import kernel
 from ptetc_fdm.model import inertia, state_derivative
 from ptetc_fdm.plants.base import Plant, observe
 
 
+@kernel
 def rk4_step(p: AircraftParams, j_inv, x, dt, thrust, surfaces, d_v, d_w):
     """One classical Runge-Kutta step of eq. (1), inputs held over the step."""
     k1 = state_derivative(p, j_inv, x, thrust, surfaces, d_v, d_w)
