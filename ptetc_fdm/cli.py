@@ -15,6 +15,12 @@ def _crosscheck(args) -> int:
 
     scen = sc.load(args.scenario)
     out = Path(args.out) if args.out else Path("runs") / f"{scen.name}-crosscheck"
+    if args.attribute:
+        from ptetc_fdm.crosscheck import attribute, format_attribution
+
+        print(format_attribution(attribute(scen, out)))
+        print(f"wrote {out}/attribution.json")
+        return 0
     report = crosscheck(scen, out, environment=args.environment, plot=not args.no_plots)
     print(format_table(report))
     print(f"wrote {out}/analytic.csv, jsbsim.csv, crosscheck.json" + ("" if args.no_plots else ", overlay_uav*.png"))
@@ -39,6 +45,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--environment", choices=("matched", "standard"),
                    help="JSBSim environment (default: the scenario's)")
     p.add_argument("--no-plots", action="store_true", help="skip the overlay figures")
+    p.add_argument("--attribute", action="store_true",
+                   help="go from the matched to the standard environment one effect at a time")
     p.set_defaults(func=_crosscheck)
 
     p = sub.add_parser("validate", help="check a scenario file")

@@ -76,36 +76,53 @@ def compare(obs: np.ndarray, obs_ref: np.ndarray, tolerance_pct: float,
     return result
 
 
-def crosscheck(scenario: Scenario, out: Path, environment: str | None = None,
-               plot: bool = True, **jsbsim_options) -> dict:
-    """Run both plants on the scenario's open-loop inputs; write CSVs, JSON and plots."""
+#: Effects separating the matched from the standard environment, added one at a
+#: time (JSBSimPlant options): numerics, density, gravity, Earth rotation.
+EFFECTS = (
+    ("matched", dict(environment="matched")),
+    ("+ JSBSim default integrators, 1 frame/step",
+     dict(environment="matched", integrators=None, substeps=1, restart=False)),
+    ("+ standard atmosphere", dict(environment="matched", integrators=None, substeps=1,
+                                   restart=False, density="standard")),
+    ("+ WGS84 gravity", dict(environment="standard", rotation=False)),
+    ("+ Earth rotation (= standard)", dict(environment="standard")),
+)
+
+
+def _fly(plant: Plant, scenario: Scenario, delay: int, csv: Path | None) -> np.ndarray:
+    """The scenario's open-loop inputs through one plant, input aligned to ``delay`` steps."""
+    thrust, surfaces = sample_open_loop(scenario.open_loop, scenario.time_grid())
+    log = TimeSeriesLog(OBS_NAMES, scenario.n_uav, scenario.n_steps, scenario.log_every)
+    try:
+        return run_open_loop(plant, scenario.initial_states(), thrust, surfaces,
+                             delay - plant.input_delay_steps, log)
+    finally:
+        if csv is not None:
+            log.write_csv(csv)
+        plant.close()
+
+
+def _plants(scenario: Scenario, jsbsim_options: dict):
     from ptetc_fdm.plants.analytic import AnalyticPlant
     from ptetc_fdm.plants.jsbsim import JSBSimPlant
 
+    params = load_params(coefficient_file(scenario.aircraft), scenario.rate_convention)
+    n, dt = scenario.n_uav, scenario.dt_s
+    return (AnalyticPlant(params, n, dt),
+            JSBSimPlant(params, n, dt, aircraft=scenario.aircraft, **jsbsim_options))
+
+
+def crosscheck(scenario: Scenario, out: Path, environment: str | None = None,
+               plot: bool = True, **jsbsim_options) -> dict:
+    """Run both plants on the scenario's open-loop inputs; write CSVs, JSON and plots."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     env = environment or scenario.environment
-    params = load_params(coefficient_file(scenario.aircraft), scenario.rate_convention)
-    t = scenario.time_grid()
-    thrust, surfaces = sample_open_loop(scenario.open_loop, t)
-    x0 = scenario.initial_states()
-    n, dt = scenario.n_uav, scenario.dt_s
-
-    plants = {
-        "analytic": AnalyticPlant(params, n, dt),
-        "jsbsim": JSBSimPlant(params, n, dt, environment=env, aircraft=scenario.aircraft,
-                              **jsbsim_options),
-    }
-    delay = max(p.input_delay_steps for p in plants.values())
-    obs = {}
-    for name, plant in plants.items():
-        log = TimeSeriesLog(OBS_NAMES, n, scenario.n_steps, scenario.log_every)
-        try:
-            obs[name] = run_open_loop(plant, x0, thrust, surfaces, delay - plant.input_delay_steps, log)
-        finally:
-            log.write_csv(out / f"{name}.csv")
-            plant.close()
-
+    analytic, jsb = _plants(scenario, dict(jsbsim_options, environment=env))
+    delay = max(analytic.input_delay_steps, jsb.input_delay_steps)
+    obs = {"analytic": _fly(analytic, scenario, delay, out / "analytic.csv"),
+           "jsbsim": _fly(jsb, scenario, delay, out / "jsbsim.csv")}
+    t, n, dt = scenario.time_grid(), scenario.n_uav, scenario.dt_s
     uavs = compare(obs["jsbsim"], obs["analytic"], scenario.crosscheck.tolerance_pct,
                    scenario.crosscheck.per_state_pct)
     report = {
@@ -127,6 +144,35 @@ def crosscheck(scenario: Scenario, out: Path, environment: str | None = None,
             plot_crosscheck(t, obs["analytic"][:, i], obs["jsbsim"][:, i], i + 1,
                             out / f"overlay_uav{i + 1}.png", env)
     return report
+
+
+def attribute(scenario: Scenario, out: Path) -> dict:
+    """delta% of every state (worst UAV) against the analytic plant, for the JSBSim
+    plant going from matched to standard one effect at a time (EFFECTS)."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = []
+    ref = None
+    for label, options in EFFECTS:
+        analytic, jsb = _plants(scenario, options)
+        if ref is None:
+            ref = _fly(analytic, scenario, jsb.input_delay_steps, None)
+        obs = _fly(jsb, scenario, jsb.input_delay_steps, None)
+        uavs = compare(obs, ref, scenario.crosscheck.tolerance_pct, scenario.crosscheck.per_state_pct)
+        worst = {name: max(u["states"][name]["delta_pct"] for u in uavs) for name in OBS_NAMES}
+        rows.append({"effect": label, "jsbsim_options": options, "delta_pct": worst})
+    report = {"scenario": scenario.name, "reference": "analytic", "rows": rows}
+    (out / "attribution.json").write_text(json.dumps(report, indent=2) + "\n")
+    return report
+
+
+def format_attribution(report: dict) -> str:
+    """Worst-UAV delta% per state (columns) for each step from matched to standard (rows)."""
+    names = OBS_NAMES
+    lines = [f"{'JSBSim environment':<44}" + "".join(f"{n:>11}" for n in names)]
+    for row in report["rows"]:
+        lines.append(f"{row['effect']:<44}" + "".join(f"{row['delta_pct'][n]:>11.3g}" for n in names))
+    return "\n".join(lines)
 
 
 def format_table(report: dict) -> str:

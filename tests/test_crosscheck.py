@@ -38,3 +38,32 @@ def test_compare_flags_excess():
     assert out[0]["states"]["x_m"]["pass"] and out[0]["states"]["u_mps"]["pass"]
     assert not out[1]["states"]["x_m"]["pass"]
     assert abs(out[1]["states"]["x_m"]["delta_pct"] - 1.0) < 1e-9
+
+
+def test_matched_crosscheck_end_to_end(tmp_path, capsys):
+    """The shipped scenario: every state of every UAV within delta% <= 0.1 (matched)."""
+    import json
+
+    from ptetc_fdm.cli import main
+
+    assert main(["crosscheck", "scenarios/crosscheck.yaml", "--out", str(tmp_path)]) == 0
+    report = json.loads((tmp_path / "crosscheck.json").read_text())
+    assert report["pass"] and report["environment"] == "matched"
+    worst = max(s["delta_pct"] for u in report["uavs"] for s in u["states"].values())
+    assert worst <= 0.1
+    for name in ("analytic.csv", "jsbsim.csv", "overlay_uav1.png", "overlay_uav3.png"):
+        assert (tmp_path / name).stat().st_size > 0
+    header = (tmp_path / "jsbsim.csv").read_text().splitlines()[0]
+    assert header.startswith("t_s,uav,x_m,y_m,z_m,u_mps")
+    assert "PASS" in capsys.readouterr().out
+
+
+def test_crosscheck_exit_1_over_tolerance(tmp_path):
+    from ptetc_fdm.cli import main
+
+    text = open("scenarios/crosscheck.yaml").read()
+    text = text.replace("duration_s: 10.0", "duration_s: 0.5").replace("tolerance_pct: 0.1", "tolerance_pct: 1.0e-12")
+    scen = tmp_path / "tight.yaml"
+    scen.write_text(text)
+    assert main(["crosscheck", str(scen), "--out", str(tmp_path / "out"), "--no-plots"]) == 1
+    assert (tmp_path / "out" / "crosscheck.json").is_file()
