@@ -24,8 +24,41 @@ class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, strict=False)
 
 
+def _check_spec(builder, spec, *args):
+    """Build once to validate user data; re-raise the module's error as a ValueError reason."""
+    try:
+        builder(spec, *args)
+    except ValueError as err:
+        raise ValueError(getattr(err, "reason", str(err))) from None
+    return spec
+
+
+class StateBands(_Strict):
+    """Constraint bands of one UAV's states: {abs: f} or {lower: f, upper: f}, each f a
+    number or an expression in t (speed in m/s, angles in degrees)."""
+
+    speed_mps: dict = {"lower": 0.0, "upper": 100.0}
+    roll_deg: dict = {"abs": 90.0}
+    pitch_deg: dict = {"abs": 90.0}
+    yaw_deg: dict = {"abs": 180.0}
+
+    @field_validator("speed_mps", "roll_deg", "pitch_deg", "yaw_deg")
+    @classmethod
+    def _band(cls, spec, info):
+        from ptetc_fdm.bands import Band
+        return _check_spec(Band.from_spec, spec, info.field_name)
+
+    def bands(self):
+        """Band objects (V, roll, pitch, yaw) in SI."""
+        from ptetc_fdm.bands import Band
+        return (Band.from_spec(self.speed_mps, "speed_mps"),
+                Band.from_spec(self.roll_deg, "roll_deg", DEG),
+                Band.from_spec(self.pitch_deg, "pitch_deg", DEG),
+                Band.from_spec(self.yaw_deg, "yaw_deg", DEG))
+
+
 class InitialState(_Strict):
-    """One UAV's initial state (Table 2). Position NED: x north, y east; altitude up."""
+    """One UAV: initial state (Table 2; position NED: x north, y east; altitude up) and bands."""
 
     x_m: float = 0.0
     y_m: float = 0.0
@@ -39,6 +72,7 @@ class InitialState(_Strict):
     p_degps: float = 0.0
     q_degps: float = 0.0
     r_degps: float = 0.0
+    bands: StateBands = StateBands()
 
     def state(self) -> np.ndarray:
         """The 12-state vector of ptetc_fdm.model (SI, rad)."""
@@ -93,6 +127,54 @@ class CrossCheck(_Strict):
     per_state_pct: dict[str, float] = {}
 
 
+class Reference(_Strict):
+    """The leader's commands: speed (m/s) and attitude (deg), each a number, an
+    expression in t or a first-order lag {initial, segments: [[t_s, target, tau_s], ...]}."""
+
+    speed_mps: Any = 20.0
+    attitude_deg: dict[Literal["roll", "pitch", "yaw"], Any] = {}
+
+    @field_validator("speed_mps")
+    @classmethod
+    def _speed(cls, spec):
+        from ptetc_fdm.references import signal
+        return _check_spec(signal, spec, "speed_mps")
+
+    @field_validator("attitude_deg")
+    @classmethod
+    def _attitude(cls, spec):
+        from ptetc_fdm.references import AttitudeReference
+        return _check_spec(lambda s: AttitudeReference(**s), spec)
+
+
+class Disturbance(_Strict):
+    """d_v (m/s^2) and d_w (rad/s^2) of eq. (1), body axes: three components for all
+    UAVs, {uav: [3]} by UAV number, or one row per UAV (see environment.py)."""
+
+    d_v_mps2: Any = None
+    d_w_radps2: Any = None
+
+
+class TriggerChannel(_Strict):
+    a_rel: float = Field(default=0.5, gt=0.0, lt=1.0, description="relative threshold")
+    a_abs: float = Field(default=1.0, gt=0.0, description="absolute threshold (N; deg for surfaces)")
+
+
+class Triggers(_Strict):
+    """Which rule decides when commands are sent (the same for both channels), and its thresholds."""
+
+    kind: Literal["periodic", "fixed", "relative"] = "relative"
+    thrust_N: TriggerChannel = TriggerChannel(a_rel=0.6, a_abs=1.0)
+    surfaces_deg: TriggerChannel = TriggerChannel(a_rel=0.5, a_abs=1.0)
+
+
+class Analysis(_Strict):
+    """Bands the tracking errors x_i - x_d must settle into (the summary's settling times)."""
+
+    settle_speed_mps: float = Field(default=0.5, gt=0.0)
+    settle_angle_deg: float = Field(default=0.5, gt=0.0)
+
+
 class Scenario(_Strict):
     name: str
     description: str = ""
@@ -107,7 +189,13 @@ class Scenario(_Strict):
     uavs: tuple[InitialState, ...] = Field(min_length=1)
     open_loop: OpenLoop | None = None
     crosscheck: CrossCheck = CrossCheck()
+    reference: Reference = Reference()
+    topology: dict[str, Any] | None = None
+    disturbances: Disturbance = Disturbance()
+    triggers: Triggers = Triggers()
     controller: dict[str, Any] | None = None
+    analysis: Analysis = Analysis()
+    stop_on_band_exit: bool = True
 
     #: Set by load(): where the file came from (for error messages).
     source: str = Field(default="<memory>", exclude=True)
@@ -124,6 +212,33 @@ class Scenario(_Strict):
         if self.dt_s > self.duration_s:
             raise ValueError("dt_s must not exceed duration_s")
         return self
+
+    @field_validator("topology")
+    @classmethod
+    def _topology(cls, spec):
+        from ptetc_fdm.topology import Topology
+        return None if spec is None else _check_spec(Topology.from_data, spec)
+
+    def graph(self):
+        """The communication graph (the project default when the file gives none)."""
+        from ptetc_fdm.topology import Topology, paper_default
+        if self.topology is None:
+            if self.n_uav != 3:
+                raise ConfigError(self.source, "topology", f"required for {self.n_uav} UAVs (the default is for 3)")
+            return paper_default()
+        try:
+            return Topology.from_data(self.topology, self.n_uav)
+        except ValueError as err:
+            raise ConfigError(self.source, "topology" + (f".{err.field}" if getattr(err, "field", "") else ""),
+                              getattr(err, "reason", str(err))) from None
+
+    def disturbance_model(self):
+        from ptetc_fdm.environment import Disturbances
+        try:
+            return Disturbances.from_data(self.disturbances.d_v_mps2, self.disturbances.d_w_radps2, self.n_uav)
+        except ValueError as err:
+            raise ConfigError(self.source, "disturbances" + (f".{err.field}" if getattr(err, "field", "") else ""),
+                              getattr(err, "reason", str(err))) from None
 
     @property
     def n_uav(self) -> int:

@@ -1,0 +1,38 @@
+"""The prescribed-time command filter of eq. (66).
+
+Per axis j, the filter state w_d follows the virtual control xi:
+
+    w_d_dot = pi / (mu Tf) (sig^(1-mu)(xi - w_d) + sig^(1+mu)(xi - w_d))   (66)
+
+sig^a(x) = sign(x) |x|^a. For a constant input the error e = xi - w_d obeys
+e_dot = -pi/(mu Tf)(sig^(1-mu)(e) + sig^(1+mu)(e)). Integrating with
+s = |e|^mu gives the settling time (mu Tf / pi)(1/mu) atan(|e0|^mu) < Tf / 2
+from any start: the filter reaches a constant input within Tf/2 < Tf. w_d_dot is returned, not differentiated, so the rate law
+(61) uses the filter's exact derivative.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def sig(x, a):
+    """sig^a(x) = sign(x) |x|^a, elementwise."""
+    return np.sign(x) * np.abs(x) ** a
+
+
+def filter_rate(xi, w_d, mu, tf):
+    """Eq. (66): w_d_dot for virtual control xi and filter state w_d (same shape)."""
+    err = xi - w_d
+    return (np.pi / (mu * tf)) * (sig(err, 1.0 - mu) + sig(err, 1.0 + mu))
+
+
+def filter_step(xi, w_d, mu, tf, dt):
+    """One explicit-Euler step of eq. (66): returns (new w_d, w_d_dot used)."""
+    rate = filter_rate(xi, w_d, mu, tf)
+    return w_d + dt * rate, rate
+
+
+def settling_time(e0, mu, tf):
+    """Exact settling time of eq. (66) from error e0 for a constant input (< Tf / 2)."""
+    return (tf / np.pi) * np.arctan(np.abs(e0) ** mu)

@@ -1,0 +1,325 @@
+"""The closed loop: measure -> control -> trigger -> hold -> plant.step -> record.
+
+One call per step for the whole team. The loop knows the plant only through
+:class:`ptetc_fdm.plants.base.Plant` and the controller only through
+``compute(k, t, obs, held_thrust, held_surf) -> (thrust, surfaces)`` plus its
+``signals`` (N, S) and ``margins`` (N, 4) arrays and ``thresholds``.
+
+Step k at time t_k = grid[k]:
+
+1. measure: obs_k (the plant's observation, (N, 15)); non-finite values stop the run;
+2. band monitor: the true states (V, roll, pitch, yaw) against their bands; leaving a
+   band stops the run (``stop_on_band_exit``) or is counted;
+3. control: commands from the law; a consensus error leaving its transform domain
+   (eq. 11) or a non-finite command stops the run;
+4. trigger: each channel's rule decides which UAVs send (the first step always sends);
+5. hold: the actuators keep the last value sent;
+6. record: one row (recorder.record), then the optional on_step callback;
+7. plant.step with the held values and the step's disturbances.
+
+A stop raises :class:`ptetc_fdm.errors.SimulationStopped` with one line naming the
+UAV, the variable, the time and the value; the exception carries ``result`` (a
+:class:`RunResult` of everything up to the stop, the recorder included) and
+``uav`` (1-based), ``variable``, ``time``, ``value``, ``step``.
+"""
+
+from __future__ import annotations
+
+from typing import Callable, NamedTuple, Optional
+
+import numpy as np
+
+from ptetc_fdm.control.ptetc import BAND_VARIABLES, N_SIGNALS, SIGNAL_NAMES, StateBands
+from ptetc_fdm.control.ptetc import thresholds_from_triggers
+from ptetc_fdm.control.triggers import TriggerSpec, fires, hold
+from ptetc_fdm.errors import SimulationStopped
+from ptetc_fdm.plants.base import OBS_NAMES
+
+#: Observation columns of the banded variables (V, roll, pitch, yaw).
+BAND_OBS_COLUMNS = (12, 6, 7, 8)
+_DISPLAY = (("V", "m/s", 1.0), ("roll", "deg", 180.0 / np.pi), ("pitch", "deg", 180.0 / np.pi),
+            ("yaw", "deg", 180.0 / np.pi))
+
+
+class Disturbances(NamedTuple):
+    """d_v (K, N, 3) in m/s^2 and d_w (K, N, 3) in rad/s^2 on the grid (eq. 1)."""
+
+    d_v: np.ndarray
+    d_w: np.ndarray
+
+
+class BandMonitor:
+    """Checks the true states against their bands at every step.
+
+    ``violations`` (N, 4) counts the steps outside, ``worst`` (N, 4) is the smallest
+    margin min(x - lo, hi - x) seen (negative: violated), ``worst_step`` where.
+    Columns: V, roll, pitch, yaw.
+    """
+
+    def __init__(self, bands: StateBands):
+        self.bands = bands
+        n = bands.lo.shape[1]
+        self.violations = np.zeros((n, 4), dtype=np.int64)
+        self.worst = np.full((n, 4), np.inf)
+        self.worst_step = np.full((n, 4), -1, dtype=np.int64)
+        self.margin = np.zeros((n, 4))
+        self.steps = 0
+
+    def check(self, k: int, obs) -> np.ndarray:
+        """Margins (N, 4) of obs against the bands of step k; updates the statistics."""
+        lo, hi = self.bands.lo[k], self.bands.hi[k]
+        for j, col in enumerate(BAND_OBS_COLUMNS):
+            x = obs[:, col]
+            self.margin[:, j] = np.minimum(x - lo[:, j], hi[:, j] - x)
+        m = self.margin
+        self.violations += ~(m > 0.0)
+        better = m < self.worst
+        self.worst = np.where(better, m, self.worst)
+        self.worst_step = np.where(better, k, self.worst_step)
+        self.steps += 1
+        return m
+
+    def summary(self) -> dict:
+        """{'UAV i': {var: {'violations': n, 'worst_margin': m (SI)}}}."""
+        out = {}
+        for i in range(self.violations.shape[0]):
+            out[f"UAV {i + 1}"] = {
+                BAND_VARIABLES[j]: {"violations": int(self.violations[i, j]),
+                                    "worst_margin": float(self.worst[i, j]),
+                                    "worst_step": int(self.worst_step[i, j])}
+                for j in range(4)}
+        return out
+
+
+class ArrayRecorder:
+    """Preallocated arrays, one row per step (K rows at most); ``n`` rows are filled.
+
+    Arrays: t (K,), obs (K, N, 15), thrust_cmd (K, N) N, surf_cmd (K, N, 3) rad,
+    thrust_held, surf_held (the values applied over the step), fired_thrust,
+    fired_surf (K, N) bool, signals (K, N, S) (``SIGNAL_NAMES``), domain_margin
+    (K, N, 4) (consensus errors to their transform domain), state_margin (K, N, 4)
+    (states to their bands; V in m/s, angles in rad).
+    """
+
+    def __init__(self, n_steps: int, n_uav: int, n_signals: int = N_SIGNALS):
+        self.n = 0
+        self.t = np.full(n_steps, np.nan)
+        self.obs = np.full((n_steps, n_uav, len(OBS_NAMES)), np.nan)
+        self.thrust_cmd = np.full((n_steps, n_uav), np.nan)
+        self.surf_cmd = np.full((n_steps, n_uav, 3), np.nan)
+        self.thrust_held = np.full((n_steps, n_uav), np.nan)
+        self.surf_held = np.full((n_steps, n_uav, 3), np.nan)
+        self.fired_thrust = np.zeros((n_steps, n_uav), dtype=bool)
+        self.fired_surf = np.zeros((n_steps, n_uav), dtype=bool)
+        self.signals = np.full((n_steps, n_uav, n_signals), np.nan)
+        self.domain_margin = np.full((n_steps, n_uav, 4), np.nan)
+        self.state_margin = np.full((n_steps, n_uav, 4), np.nan)
+
+    def record(self, k, t, obs, thrust_cmd, surf_cmd, thrust_held, surf_held,
+               fired_thrust, fired_surf, signals, domain_margin, state_margin):
+        self.t[k] = t
+        self.obs[k] = obs
+        self.thrust_cmd[k] = thrust_cmd
+        self.surf_cmd[k] = surf_cmd
+        self.thrust_held[k] = thrust_held
+        self.surf_held[k] = surf_held
+        self.fired_thrust[k] = fired_thrust
+        self.fired_surf[k] = fired_surf
+        self.signals[k] = signals
+        self.domain_margin[k] = domain_margin
+        self.state_margin[k] = state_margin
+        self.n = k + 1
+
+    def signal(self, name: str) -> np.ndarray:
+        """One logged signal over the filled rows, (n, N)."""
+        return self.signals[:self.n, :, SIGNAL_NAMES.index(name)]
+
+    def events(self, channel: str):
+        """Events of 'thrust' or 'surfaces': (t (E,), uav (E,) 0-based, value (E,) or (E, 3))."""
+        if channel == "thrust":
+            fired, value = self.fired_thrust[:self.n], self.thrust_held[:self.n]
+        elif channel == "surfaces":
+            fired, value = self.fired_surf[:self.n], self.surf_held[:self.n]
+        else:
+            raise ValueError(f"channel must be 'thrust' or 'surfaces', got {channel!r}")
+        k, i = np.nonzero(fired)
+        return self.t[k], i, value[k, i]
+
+
+class RunResult(NamedTuple):
+    """What a run leaves: steps done, the last observation (after the last step),
+    the band monitor, the recorder, and the stop message (None if it ran to the end)."""
+
+    steps: int
+    final_obs: np.ndarray
+    monitor: BandMonitor
+    recorder: object
+    stopped: Optional[str]
+
+
+def trigger_statistics(fired: np.ndarray, t: np.ndarray) -> dict:
+    """Events per UAV and inter-event times of a fired array (K, N) on times t (K,).
+
+    Returns {'events': (N,), 'min_gap': (N,), 'median_gap': (N,), 'one_step_share': (N,)}
+    (gaps in s; one_step_share is the fraction of gaps of a single grid step; NaN with
+    fewer than two events).
+    """
+    n = fired.shape[1]
+    events = fired.sum(axis=0)
+    min_gap = np.full(n, np.nan)
+    med_gap = np.full(n, np.nan)
+    one = np.full(n, np.nan)
+    step = t[1] - t[0] if t.shape[0] > 1 else np.nan
+    for i in range(n):
+        ti = t[fired[:, i]]
+        if ti.size > 1:
+            gaps = np.diff(ti)
+            min_gap[i] = gaps.min()
+            med_gap[i] = np.median(gaps)
+            one[i] = np.mean(gaps < 1.5 * step)
+    return {"events": events, "min_gap": min_gap, "median_gap": med_gap, "one_step_share": one}
+
+
+def _stop(message, uav, variable, t, value, k, result):
+    exc = SimulationStopped(message)
+    exc.uav, exc.variable, exc.time, exc.value, exc.step = uav, variable, t, value, k
+    exc.result = result
+    return exc
+
+
+def _first_bad(mask):
+    """(i, j) of the first True in a 2-D mask."""
+    idx = np.argwhere(mask)[0]
+    return int(idx[0]), int(idx[1])
+
+
+def run_closed_loop(plant, controller, thrust_trigger: TriggerSpec, surface_trigger: TriggerSpec,
+                    grid: np.ndarray, x0: np.ndarray, disturbances: Disturbances,
+                    state_bands: StateBands, recorder=None,
+                    on_step: Optional[Callable] = None, stop_on_band_exit: bool = True,
+                    thrust0=None, surf0=None) -> RunResult:
+    """Fly the team over the time grid (K,) with step plant.dt.
+
+    Parameters
+    ----------
+    plant : Plant
+        Reset here with x0 (N, 12) and the initial held inputs thrust0 (N,) N and
+        surf0 (N, 3) rad (default zeros; the first step always sends a command).
+    controller : object with compute(k, t, obs, held_thrust, held_surf), signals,
+        margins, thresholds (e.g. :class:`ptetc_fdm.control.ptetc.PTETCController`,
+        whose references and error bands are sampled on the same grid).
+    thrust_trigger, surface_trigger : TriggerSpec
+        The rules of the two channels; the controller's thresholds must match them.
+    grid : ndarray (K,)
+        Control instants; grid[k+1] - grid[k] must equal plant.dt.
+    disturbances : Disturbances
+        d_v, d_w on the grid, held over each step.
+    state_bands : StateBands
+        The true-state constraints on the grid (for the monitor and the stop).
+    recorder : object with record(...) like :class:`ArrayRecorder` (default: a new one).
+    on_step : callable(k, t, obs, thrust_held, surf_held, fired_thrust, fired_surf), optional.
+    stop_on_band_exit : bool
+        Stop when a true state leaves its band (otherwise count it and go on; a
+        consensus error leaving its transform domain always stops).
+
+    Returns
+    -------
+    RunResult
+
+    Raises
+    ------
+    SimulationStopped
+        One line naming UAV, variable, time and value; ``.result`` holds the run so far.
+    """
+    grid = np.asarray(grid, dtype=float)
+    n_steps = grid.shape[0]
+    n = plant.n_uav
+    if n_steps > 1 and not np.allclose(np.diff(grid), plant.dt, rtol=0.0, atol=1e-9):
+        raise ValueError(f"grid spacing must equal the plant step {plant.dt}")
+    expected = thresholds_from_triggers(thrust_trigger, surface_trigger)
+    if tuple(controller.thresholds) != tuple(expected):
+        raise ValueError(f"controller thresholds {tuple(controller.thresholds)} do not match "
+                         f"the triggers {tuple(expected)}")
+    d_v, d_w = disturbances
+    for name, arr in (("d_v", d_v), ("d_w", d_w)):
+        if arr.shape[:2] != (n_steps, n):
+            raise ValueError(f"{name} must be ({n_steps}, {n}, 3), got {arr.shape}")
+    if recorder is None:
+        recorder = ArrayRecorder(n_steps, n)
+    monitor = BandMonitor(state_bands)
+    held_t = np.zeros(n) if thrust0 is None else np.array(thrust0, dtype=float).reshape(n)
+    held_d = np.zeros((n, 3)) if surf0 is None else np.array(surf0, dtype=float).reshape(n, 3)
+    nan_t, nan_d = np.full(n, np.nan), np.full((n, 3), np.nan)
+    no_fire = np.zeros(n, dtype=bool)
+    obs = plant.reset(x0, held_t.copy(), held_d.copy())
+    controller.reset()
+
+    def result(k, msg):
+        return RunResult(k, obs, monitor, recorder, msg)
+
+    for k in range(n_steps):
+        t = grid[k]
+        # 1. measure
+        if not np.all(np.isfinite(obs)):
+            i, j = _first_bad(~np.isfinite(obs))
+            msg = (f"UAV {i + 1}: {OBS_NAMES[j]} = {obs[i, j]} is not finite at t = {t:.3f} s "
+                   f"(step {k})")
+            recorder.record(k, t, obs, nan_t, nan_d, held_t, held_d, no_fire, no_fire,
+                            np.full_like(controller.signals, np.nan), np.full((n, 4), np.nan),
+                            np.full((n, 4), np.nan))
+            raise _stop(msg, i + 1, OBS_NAMES[j], t, float(obs[i, j]), k, result(k + 1, msg))
+        # 2. band monitor
+        smargin = monitor.check(k, obs).copy()
+        if stop_on_band_exit and np.any(smargin <= 0.0):
+            i, j = _first_bad(smargin <= 0.0)
+            msg = _band_message(i, j, obs, state_bands, k, t)
+            recorder.record(k, t, obs, nan_t, nan_d, held_t, held_d, no_fire, no_fire,
+                            np.full_like(controller.signals, np.nan), np.full((n, 4), np.nan),
+                            smargin)
+            raise _stop(msg, i + 1, BAND_VARIABLES[j], t, float(obs[i, BAND_OBS_COLUMNS[j]]),
+                        k, result(k + 1, msg))
+        # 3. control
+        cmd_t, cmd_d = controller.compute(k, t, obs, held_t, held_d)
+        dmargin = controller.margins
+        if np.any(~(dmargin > 0.0)):
+            i, j = _first_bad(~(dmargin > 0.0))
+            e = controller.signals[i, (0, 7, 8, 9)[j]]
+            scale = _DISPLAY[j][2]
+            msg = (f"UAV {i + 1}: consensus error of {BAND_VARIABLES[j]} = {e * scale:.6g} "
+                   f"{_DISPLAY[j][1]} left its transform domain (eq. 11) at t = {t:.3f} s "
+                   f"(step {k})")
+            recorder.record(k, t, obs, cmd_t, cmd_d, held_t, held_d, no_fire, no_fire,
+                            controller.signals, dmargin, smargin)
+            raise _stop(msg, i + 1, f"e_{BAND_VARIABLES[j]}", t, float(e), k, result(k + 1, msg))
+        bad_t, bad_d = ~np.isfinite(cmd_t), ~np.isfinite(cmd_d)
+        if np.any(bad_t) or np.any(bad_d):
+            if np.any(bad_t):
+                i, var, val = int(np.argmax(bad_t)), "Tx command", float(cmd_t[np.argmax(bad_t)])
+            else:
+                i, j = _first_bad(bad_d)
+                var, val = ("aileron", "elevator", "rudder")[j] + " command", float(cmd_d[i, j])
+            msg = f"UAV {i + 1}: {var} = {val} is not finite at t = {t:.3f} s (step {k})"
+            recorder.record(k, t, obs, cmd_t, cmd_d, held_t, held_d, no_fire, no_fire,
+                            controller.signals, dmargin, smargin)
+            raise _stop(msg, i + 1, var, t, val, k, result(k + 1, msg))
+        # 4-5. trigger and hold
+        f_t = fires(thrust_trigger, cmd_t, held_t, k == 0)
+        f_d = fires(surface_trigger, cmd_d, held_d, k == 0)
+        hold(f_t, cmd_t, held_t)
+        hold(f_d, cmd_d, held_d)
+        # 6. record
+        recorder.record(k, t, obs, cmd_t, cmd_d, held_t, held_d, f_t, f_d,
+                        controller.signals, dmargin, smargin)
+        if on_step is not None:
+            on_step(k, t, obs, held_t, held_d, f_t, f_d)
+        # 7. plant
+        obs = plant.step(held_t, held_d, d_v[k], d_w[k])
+    return RunResult(n_steps, obs, monitor, recorder, None)
+
+
+def _band_message(i, j, obs, bands: StateBands, k, t):
+    name, unit, scale = _DISPLAY[j]
+    x = obs[i, BAND_OBS_COLUMNS[j]] * scale
+    lo, hi = bands.lo[k, i, j] * scale, bands.hi[k, i, j] * scale
+    return (f"UAV {i + 1}: {name} = {x:.6g} {unit} left its band ({lo:.6g}, {hi:.6g}) {unit} "
+            f"at t = {t:.3f} s (step {k})")
