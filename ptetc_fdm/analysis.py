@@ -75,7 +75,7 @@ def summarize(run: Path) -> dict:
         "prescribed_time_s": tc,
         "uavs": [],
     }
-    adaptive = [c for c in log.columns if c.startswith(("lambda_hat", "g_hat"))]
+    adaptive = [c for c in log.columns if c.startswith(("lam_", "g_hat"))]
     for uav, rows in log.groupby("uav", sort=True):
         t = rows["t_s"].to_numpy()
         entry = {"uav": int(uav), "tracking": {}, "constraints": {}, "events": {}}
@@ -103,7 +103,7 @@ def summarize(run: Path) -> dict:
         for ch in CHANNELS:
             times = ev.loc[ev["channel"] == ch, "t_s"].to_numpy()
             entry["events"][ch] = {"count": int(times.size), **inter_event_stats(times)}
-        entry["thrust_command_range_N"] = [float(rows["Tx_cmd_N"].min()), float(rows["Tx_cmd_N"].max())]
+        entry["thrust_command_range_N"] = [float(rows["T_cmd_N"].min()), float(rows["T_cmd_N"].max())]
         entry["final_adaptive"] = {c: float(rows[c].iloc[-1]) for c in adaptive}
         summary["uavs"].append(entry)
     return summary

@@ -27,6 +27,22 @@ def _crosscheck(args) -> int:
     return 0 if report["pass"] else 1
 
 
+def _run(args) -> int:
+    from ptetc_fdm import runner
+    from ptetc_fdm import scenario as sc
+    from ptetc_fdm.analysis import format_summary
+
+    scen = sc.load(args.scenario)
+    setup = runner.build(scen, plant=args.plant, trigger=args.trigger, environment=args.environment)
+    out = Path(args.out) if args.out else Path("runs") / f"{scen.name}-{setup.plant_kind}-{setup.thrust_trigger.name}"
+    try:
+        summary = runner.run(setup, out, progress=not args.quiet)
+    finally:
+        print(f"wrote {out}/log.csv, events.csv, meta.json, summary.json, figures/")
+    print(format_summary(summary))
+    return 0
+
+
 def _validate(args) -> int:
     from ptetc_fdm import scenario as sc
 
@@ -48,6 +64,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--attribute", action="store_true",
                    help="go from the matched to the standard environment one effect at a time")
     p.set_defaults(func=_crosscheck)
+
+    p = sub.add_parser("run", help="fly a closed-loop scenario")
+    p.add_argument("scenario")
+    p.add_argument("--plant", choices=("analytic", "jsbsim"), help="default: the scenario's")
+    p.add_argument("--trigger", choices=("periodic", "fixed", "relative"), help="default: the scenario's")
+    p.add_argument("--environment", choices=("matched", "standard"), help="JSBSim environment")
+    p.add_argument("--out", help="output directory (default runs/<name>-<plant>-<trigger>)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_run)
 
     p = sub.add_parser("validate", help="check a scenario file")
     p.add_argument("scenario")

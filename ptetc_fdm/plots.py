@@ -181,3 +181,12 @@ def plot_run_figures(runs, runs_events, outdir: Path, bands: dict, tc: float) ->
               for label, ev in runs_events}
     plot_event_counts(counts, files[3])
     return files
+
+
+def plot_run_dir(run: Path, out: Path | None = None) -> list[Path]:
+    """The figure set of one run directory, into run/figures (or ``out``)."""
+    from ptetc_fdm.analysis import read_run
+
+    log, events, meta = read_run(run)
+    return plot_run_figures([(meta["plant"], log)], [(meta["plant"], events)],
+                            out or Path(run) / "figures", meta["settle_bands"], meta["prescribed_time_s"])

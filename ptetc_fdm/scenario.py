@@ -168,6 +168,53 @@ class Triggers(_Strict):
     surfaces_deg: TriggerChannel = TriggerChannel(a_rel=0.5, a_abs=1.0)
 
 
+class LawConstantsSpec(_Strict):
+    """Team-wide constants of the law: 0 < mu < 1, Tc and Tf in s, varsigma, iota > 0."""
+
+    mu: float = Field(gt=0.0, lt=1.0)
+    Tc_s: float = Field(gt=0.0)
+    Tf_s: float = Field(gt=0.0)
+    varsigma: float = Field(gt=0.0)
+    iota: float = Field(gt=0.0)
+
+
+class GainSwitch(_Strict):
+    """From t > t_s on, gain ``gain`` of UAV ``uav`` (1-based) takes ``value``."""
+
+    t_s: float = Field(ge=0.0)
+    uav: int = Field(ge=1)
+    gain: str
+    value: float | list[float]
+
+
+class RBFSpec(_Strict):
+    """Gaussian RBF network: centres on the grid of the per-input axes, one width per input."""
+
+    centres: list[list[float]]
+    widths: list[float]
+
+
+class ControllerSpec(_Strict):
+    """The law and its options (docs/controller.md section 9 says what each does)."""
+
+    law: Literal["ptetc"] = "ptetc"
+    surface_law: Literal["certainty_equivalence", "paper"] = "certainty_equivalence"
+    neighbour: Literal["model", "finite_difference", "none"] = "model"
+    band_mapping: Literal["network", "agent"] = "network"
+    filter_init: Literal["rate", "virtual"] = "rate"
+    cross_term: bool = True
+    gain_cap: float = Field(ge=0.0)
+    check_loop_gain: bool = True
+    initial_lambda_v: float = 0.0
+    initial_lambda_w: float = 0.0
+    initial_g_hat: float = 0.0
+    constants: LawConstantsSpec
+    gains: dict[str, float | list[float] | list[list[float]]]
+    switches: tuple[GainSwitch, ...] = ()
+    rbf_speed: RBFSpec
+    rbf_rate: RBFSpec
+
+
 class Analysis(_Strict):
     """Bands the tracking errors x_i - x_d must settle into (the summary's settling times)."""
 
@@ -193,7 +240,7 @@ class Scenario(_Strict):
     topology: dict[str, Any] | None = None
     disturbances: Disturbance = Disturbance()
     triggers: Triggers = Triggers()
-    controller: dict[str, Any] | None = None
+    controller: ControllerSpec | None = None
     analysis: Analysis = Analysis()
     stop_on_band_exit: bool = True
 

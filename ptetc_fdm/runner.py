@@ -1,0 +1,230 @@
+"""`ptetc run`: a scenario file to a closed-loop run and its directory of results.
+
+    build(scenario) -> Setup      every object of the run, sampled on the time grid
+    run(setup, out)  -> summary   fly it; write log.csv, events.csv, meta.json,
+                                  summary.json and figures/, whatever happens
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+
+from ptetc_fdm.aircraft import AircraftParams, coefficient_file, load_params
+from ptetc_fdm.analysis import write_summary
+from ptetc_fdm.control import gains as G
+from ptetc_fdm.control import ptetc as P
+from ptetc_fdm.control.rbf import grid_net
+from ptetc_fdm.control.triggers import TriggerSpec, make_trigger
+from ptetc_fdm.errors import ConfigError, SimulationStopped
+from ptetc_fdm.plants import OBS_NAMES, make_plant
+from ptetc_fdm.record import write_table_csv
+from ptetc_fdm.references import AttitudeReference, SpeedReference, signal
+from ptetc_fdm.scenario import DEG, Scenario
+from ptetc_fdm.simulate import ArrayRecorder, run_closed_loop
+
+REF_COLUMNS = ("V_d_mps", "V_d_dot_mps2", "phi_d_rad", "theta_d_rad", "psi_d_rad")
+BAND_COLUMNS = ("V_lo_mps", "V_hi_mps", "phi_lo_rad", "phi_hi_rad",
+                "theta_lo_rad", "theta_hi_rad", "psi_lo_rad", "psi_hi_rad")
+HELD_COLUMNS = ("Tx_held_N", "da_held_rad", "de_held_rad", "dr_held_rad")
+EVENT_COLUMNS = ("t_s", "uav", "channel", "Tx_N", "da_rad", "de_rad", "dr_rad")
+
+
+class Setup(NamedTuple):
+    scenario: Scenario
+    params: AircraftParams
+    plant_kind: str
+    environment: str
+    grid: np.ndarray
+    refs: P.ReferenceSamples
+    bands: P.StateBands
+    disturbances: tuple
+    thrust_trigger: TriggerSpec
+    surface_trigger: TriggerSpec
+    controller: P.PTETCController
+
+
+def _config_error(scenario: Scenario, field: str, err: Exception) -> ConfigError:
+    sub = getattr(err, "field", "")
+    return ConfigError(scenario.source, field + (f".{sub}" if sub else ""), getattr(err, "reason", str(err)))
+
+
+def sample_references(scenario: Scenario, grid: np.ndarray) -> P.ReferenceSamples:
+    ref = scenario.reference
+    try:
+        v, vdot = SpeedReference.from_signal(signal(ref.speed_mps, "speed_mps")).sample(grid)
+        att, attdot = AttitudeReference(**ref.attitude_deg, scale=DEG).sample(grid)
+    except ValueError as err:
+        raise _config_error(scenario, "reference", err) from None
+    return P.ReferenceSamples(v, vdot, att, attdot)
+
+
+def sample_bands(scenario: Scenario, grid: np.ndarray) -> P.StateBands:
+    """The true-state bands (K, N, 4) over (V, roll, pitch, yaw), SI."""
+    k, n = grid.shape[0], scenario.n_uav
+    out = [np.empty((k, n, 4)) for _ in range(4)]
+    for i, uav in enumerate(scenario.uavs):
+        for j, band in enumerate(uav.bands.bands()):
+            try:
+                lo, hi, lo_dot, hi_dot = band.sample(grid)
+            except ValueError as err:
+                raise _config_error(scenario, f"uavs[{i}].bands.{band.name}", err) from None
+            for arr, val in zip(out, (lo, hi, lo_dot, hi_dot)):
+                arr[:, i, j] = val
+    return P.StateBands(*out)
+
+
+def gain_schedule(scenario: Scenario) -> G.GainSchedule:
+    spec = scenario.controller
+    try:
+        base = G.make_gains(scenario.n_uav, **spec.gains)
+        switches = [G.Switch(s.t_s, s.uav - 1, s.gain, s.value) for s in spec.switches]
+        return G.GainSchedule(base, switches)
+    except ValueError as err:
+        raise _config_error(scenario, "controller.gains", err) from None
+
+
+def triggers(scenario: Scenario, kind: str | None = None) -> tuple[TriggerSpec, TriggerSpec]:
+    """The thrust and surface rules (thresholds in SI: N and rad)."""
+    tr = scenario.triggers
+    kind = kind or tr.kind
+    return (make_trigger(kind, tr.thrust_N.a_rel, tr.thrust_N.a_abs),
+            make_trigger(kind, tr.surfaces_deg.a_rel, tr.surfaces_deg.a_abs * DEG))
+
+
+def build(scenario: Scenario, plant: str | None = None, trigger: str | None = None,
+          environment: str | None = None) -> Setup:
+    """Every object of a closed-loop run; raises ConfigError naming the field at fault."""
+    if scenario.controller is None:
+        raise ConfigError(scenario.source, "controller", "a closed-loop run needs a controller section")
+    spec = scenario.controller
+    params = load_params(coefficient_file(scenario.aircraft), scenario.rate_convention)
+    grid = np.arange(scenario.n_steps) * scenario.dt_s
+    refs = sample_references(scenario, grid)
+    bands = sample_bands(scenario, grid)
+    top = scenario.graph()
+    dist = scenario.disturbance_model().sample(grid)
+    thrust_tr, surf_tr = triggers(scenario, trigger)
+    c = spec.constants
+    try:
+        rbf_v = grid_net(spec.rbf_speed.centres, spec.rbf_speed.widths)
+        rbf_w = grid_net(spec.rbf_rate.centres, spec.rbf_rate.widths)
+    except ValueError as err:
+        raise _config_error(scenario, "controller.rbf", err) from None
+    try:
+        controller = P.build_controller(
+            params, P.Graph(top.adjacency, top.leader), gain_schedule(scenario),
+            G.LawConstants(c.mu, c.Tc_s, c.Tf_s, c.varsigma, c.iota), thrust_tr, surf_tr,
+            refs, bands, scenario.dt_s, band_mapping=spec.band_mapping, rbf_v=rbf_v, rbf_w=rbf_w,
+            surface_law=spec.surface_law, neighbour=spec.neighbour, filter_init=spec.filter_init,
+            cross_term=spec.cross_term, gain_cap=spec.gain_cap, check_loop_gain=spec.check_loop_gain,
+            g_hat0=spec.initial_g_hat, lam_v0=spec.initial_lambda_v, lam_w0=spec.initial_lambda_w)
+    except ConfigError:
+        raise
+    except ValueError as err:
+        raise _config_error(scenario, "controller", err) from None
+    return Setup(scenario, params, plant or scenario.plant, environment or scenario.environment,
+                 grid, refs, bands, dist, thrust_tr, surf_tr, controller)
+
+
+def log_table(setup: Setup, rec: ArrayRecorder, every: int):
+    """Header and rows (one per logged step and UAV) of log.csv."""
+    rows = np.arange(0, rec.n, every)
+    m, n = rows.size, setup.scenario.n_uav
+    r = setup.refs
+    refs = np.column_stack([r.V_d[rows], r.V_d_dot[rows], r.att_d[rows]])       # (m, 5)
+    b = setup.bands
+    bands = np.stack([b.lo[rows], b.hi[rows]], axis=-1).reshape(m, n, 8)        # lo, hi per variable
+    held = np.concatenate([rec.thrust_held[rows][:, :, None], rec.surf_held[rows]], axis=2)
+    blocks = [np.repeat(rec.t[rows], n)[:, None], np.tile(np.arange(1, n + 1), m)[:, None],
+              rec.obs[rows].reshape(m * n, -1), np.repeat(refs, n, axis=0),
+              bands.reshape(m * n, -1), held.reshape(m * n, -1),
+              rec.signals[rows].reshape(m * n, -1)]
+    header = ("t_s", "uav") + OBS_NAMES + REF_COLUMNS + BAND_COLUMNS + HELD_COLUMNS + P.SIGNAL_NAMES
+    return header, np.column_stack(blocks)
+
+
+def write_events(path: Path, rec: ArrayRecorder) -> None:
+    """One row per event: time, UAV, channel and the value sent (blank for the other channel)."""
+    lines = [",".join(EVENT_COLUMNS)]
+    t_t, i_t, v_t = rec.events("thrust")
+    t_d, i_d, v_d = rec.events("surfaces")
+    rows = [(t, 0, i, f"{v:.10g},,,") for t, i, v in zip(t_t, i_t, v_t)]
+    rows += [(t, 1, i, "," + ",".join(f"{x:.10g}" for x in v)) for t, i, v in zip(t_d, i_d, v_d)]
+    rows.sort(key=lambda r: (r[0], r[2], r[1]))
+    for t, ch, i, vals in rows:
+        lines.append(f"{t:.10g},{i + 1},{('thrust', 'surfaces')[ch]},{vals}")
+    path.write_text("\n".join(lines) + "\n")
+
+
+def run(setup: Setup, out: Path, progress: bool = False) -> dict:
+    """Fly the closed loop and write the run directory; re-raises a stop after writing."""
+    scen = setup.scenario
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    plant = make_plant(setup.plant_kind, setup.params, scen.n_uav, scen.dt_s,
+                       setup.environment, scen.aircraft)
+    rec = ArrayRecorder(setup.grid.shape[0], scen.n_uav)
+    bar, on_step = _progress(setup.grid.shape[0]) if progress else (None, None)
+    stop = None
+    try:
+        run_closed_loop(plant, setup.controller, setup.thrust_trigger, setup.surface_trigger,
+                        setup.grid, scen.initial_states(), setup.disturbances, setup.bands,
+                        recorder=rec, on_step=on_step, stop_on_band_exit=scen.stop_on_band_exit)
+    except SimulationStopped as exc:
+        stop = exc
+    except KeyboardInterrupt:
+        stop = SimulationStopped(f"interrupted at t = {rec.t[rec.n - 1]:.3f} s" if rec.n else "interrupted")
+    finally:
+        plant.close()
+        if bar is not None:
+            bar.close()
+        header, table = log_table(setup, rec, scen.log_every)
+        write_table_csv(out / "log.csv", header, table, int_columns=(1,))
+        write_events(out / "events.csv", rec)
+        (out / "meta.json").write_text(json.dumps(_meta(setup, stop), indent=2) + "\n")
+    summary = write_summary(out)
+    from ptetc_fdm.plots import plot_run_dir
+    plot_run_dir(out)
+    if stop is not None:
+        raise stop
+    return summary
+
+
+def _meta(setup: Setup, stop) -> dict:
+    scen = setup.scenario
+    return {
+        "scenario": scen.name,
+        "source": scen.source,
+        "plant": setup.plant_kind,
+        "environment": setup.environment if setup.plant_kind == "jsbsim" else "analytic",
+        "trigger": setup.thrust_trigger.name,
+        "controller": scen.controller.law,
+        "dt_s": scen.dt_s,
+        "duration_s": scen.duration_s,
+        "log_every": scen.log_every,
+        "completed": stop is None,
+        "stop_reason": None if stop is None else str(stop),
+        "prescribed_time_s": scen.controller.constants.Tc_s,
+        "settle_bands": {"m/s": scen.analysis.settle_speed_mps, "deg": scen.analysis.settle_angle_deg},
+        "neighbour_loop_gain": setup.controller.loop_gain,
+    }
+
+
+def _progress(total: int):
+    """A tqdm bar on a terminal (none otherwise), updated every 1000 steps."""
+    import sys
+
+    from tqdm import tqdm
+
+    if not sys.stderr.isatty():
+        return None, None
+    bar = tqdm(total=total, unit="step", unit_scale=True, mininterval=0.5)
+
+    def on_step(k, *_):
+        if k % 1000 == 999:
+            bar.update(1000)
+    return bar, on_step
