@@ -1,4 +1,4 @@
-# make demo: the paper scenario on JSBSim, results and figures in runs/paper/
+# make demo: the paper scenario on JSBSim (runs/paper/) and the plant cross-check (runs/crosscheck/)
 # make test: the test suite
 PYTHON ?= python3
 VENV := .venv
@@ -14,6 +14,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 demo: $(STAMP)
+	$(BIN)/ptetc run scenarios/paper.yaml --plant jsbsim --out runs/paper
 	$(BIN)/ptetc crosscheck scenarios/crosscheck.yaml --out runs/crosscheck
 
 test: $(STAMP)
