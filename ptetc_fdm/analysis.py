@@ -2,42 +2,121 @@
 
 `ptetc run` writes its CSVs and then calls :func:`summarize` on them, so
 `ptetc analyze` on the same directory reproduces summary.json exactly, for a
-complete run and for one that stopped part-way.
+complete run and for one that stopped part-way. meta.json supplies what the
+CSVs cannot (names, the settling bands, Tc, whether the run completed); without
+it the summary is still computed, with the fallbacks of :func:`read_run`.
+
+Every number is a plain float, int or None (never NaN), so the summary is valid
+JSON and equal to itself after a round trip. Definitions (docs/analysis.md):
+
+- tracking error x_i - x_d (V in m/s, angles in deg), per UAV and variable;
+  settling time: the first logged time after which |error| <= band to the end of
+  the log (None: not settled at the end; a non-finite error counts as outside);
+- constraint margin min(x - lo, hi - x) (negative outside); a violation is a
+  logged row with margin <= 0;
+- events from events.csv; inter-event gaps; one_step_share: the fraction of gaps
+  of one control step (< 1.5 dt);
+- effort: integral over the run of |Tx| (N s) and of |delta_a| + |delta_e| + |delta_r|
+  (deg s) of the held (applied) values, each logged row held for the time to the
+  next row (the last row for dt * log_every if the run completed, else not at all);
+- peaks: largest |held| and |commanded| values and body rates.
 """
 
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
+RAD2DEG = 180.0 / np.pi
 #: Tracked variables: (name, state column, reference column, display unit factor, unit).
 TRACKED = (
     ("V", "V_mps", "V_d_mps", 1.0, "m/s"),
-    ("phi", "phi_rad", "phi_d_rad", 180.0 / np.pi, "deg"),
-    ("theta", "theta_rad", "theta_d_rad", 180.0 / np.pi, "deg"),
-    ("psi", "psi_rad", "psi_d_rad", 180.0 / np.pi, "deg"),
+    ("phi", "phi_rad", "phi_d_rad", RAD2DEG, "deg"),
+    ("theta", "theta_rad", "theta_d_rad", RAD2DEG, "deg"),
+    ("psi", "psi_rad", "psi_d_rad", RAD2DEG, "deg"),
 )
 CHANNELS = ("thrust", "surfaces")
+SURFACES = (("aileron", "da"), ("elevator", "de"), ("rudder", "dr"))
 SUMMARY_FILE = "summary.json"
+#: Used when a run directory has no meta.json.
+DEFAULT_SETTLE_BANDS = {"m/s": 0.5, "deg": 0.5}
+DEFAULT_TC_S = 3.0
 
 
-def read_run(run: Path) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
-    """log.csv, events.csv and meta.json of a run directory (or of log.csv's folder)."""
-    run = Path(run)
-    if run.is_file():
-        run = run.parent
+def run_dir(path: Path) -> Path:
+    """The run directory of a directory or of a log.csv inside it."""
+    path = Path(path)
+    return path.parent if path.is_file() or path.suffix == ".csv" else path
+
+
+def read_run(run: Path, settle_bands: dict | None = None,
+             prescribed_time_s: float | None = None) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
+    """log.csv, events.csv and meta.json of a run directory (or of log.csv's folder).
+
+    Without meta.json: names 'unknown', dt and log_every from the log's time column,
+    ``completed`` None (unknown), settling bands and Tc from the arguments or
+    DEFAULT_SETTLE_BANDS, DEFAULT_TC_S. Given arguments override meta.json
+    (``settle_bands`` may give one unit only: {'m/s': 0.2})."""
+    run = run_dir(run)
+    for name in ("log.csv", "events.csv"):
+        if not (run / name).is_file():
+            raise FileNotFoundError(f"{run / name}: not found (is {run} a run directory?)")
     log = pd.read_csv(run / "log.csv")
     events = pd.read_csv(run / "events.csv")
-    meta = json.loads((run / "meta.json").read_text())
+    meta_file = run / "meta.json"
+    if meta_file.is_file():
+        meta = json.loads(meta_file.read_text())
+    else:
+        t = np.unique(log["t_s"].to_numpy())
+        step = float(np.median(np.diff(t))) if t.size > 1 else None
+        meta = {"scenario": "unknown", "plant": "unknown", "environment": "unknown",
+                "trigger": "unknown", "controller": "unknown", "completed": None,
+                "stop_reason": None, "dt_s": step, "log_every": 1,
+                "settle_bands": dict(DEFAULT_SETTLE_BANDS), "prescribed_time_s": DEFAULT_TC_S}
+    if settle_bands:
+        meta["settle_bands"] = {**meta["settle_bands"], **settle_bands}
+    if prescribed_time_s is not None:
+        meta["prescribed_time_s"] = float(prescribed_time_s)
     return log, events, meta
 
 
+# ---------------------------------------------------------------- small pieces
+def _finite_max(x) -> float | None:
+    x = np.asarray(x, dtype=float)
+    x = x[np.isfinite(x)]
+    return float(x.max()) if x.size else None
+
+
+def _finite_min(x) -> float | None:
+    x = np.asarray(x, dtype=float)
+    x = x[np.isfinite(x)]
+    return float(x.min()) if x.size else None
+
+
+def clean(obj):
+    """Recursively: NaN and +-inf to None, numpy scalars to Python, tuples to lists."""
+    if isinstance(obj, dict):
+        return {k: clean(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [clean(v) for v in obj]
+    if isinstance(obj, (np.bool_, bool)):
+        return bool(obj)
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        v = float(obj)
+        return v if math.isfinite(v) else None
+    return obj
+
+
 def settling_time(t: np.ndarray, err: np.ndarray, band: float) -> float | None:
-    """First time after which |err| <= band to the end of the log (None if it never settles)."""
-    outside = np.flatnonzero(np.abs(err) > band)
+    """First time after which |err| <= band to the end of the log (None if it never settles;
+    a non-finite error counts as outside)."""
+    outside = np.flatnonzero(~(np.abs(err) <= band))
     if outside.size == 0:
         return float(t[0])
     if outside[-1] == len(t) - 1:
@@ -50,27 +129,53 @@ def band_margins(x: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     return np.minimum(x - lo, hi - x)
 
 
-def inter_event_stats(times: np.ndarray) -> dict:
-    gaps = np.diff(np.sort(times))
+def inter_event_stats(times: np.ndarray, dt: float | None = None) -> dict:
+    """min and median gap (s) and the share of one-step gaps (< 1.5 dt; None without dt)."""
+    gaps = np.diff(np.sort(np.asarray(times, dtype=float)))
     if gaps.size == 0:
-        return {"min_inter_event_s": None, "median_inter_event_s": None}
-    return {"min_inter_event_s": float(gaps.min()), "median_inter_event_s": float(np.median(gaps))}
+        return {"min_inter_event_s": None, "median_inter_event_s": None, "one_step_share": None}
+    share = None if not dt else float(np.mean(gaps < 1.5 * dt))
+    return {"min_inter_event_s": float(gaps.min()), "median_inter_event_s": float(np.median(gaps)),
+            "one_step_share": share}
 
 
-def summarize(run: Path) -> dict:
-    """The summary of a run, from its CSV logs and meta.json only."""
-    log, events, meta = read_run(run)
+def hold_widths(t: np.ndarray, last: float) -> np.ndarray:
+    """How long each logged row's held value acts: the time to the next row, ``last`` for the last."""
+    w = np.empty_like(t, dtype=float)
+    w[:-1] = np.diff(t)
+    if t.size:
+        w[-1] = last
+    return w
+
+
+def _integral(values: np.ndarray, widths: np.ndarray) -> float:
+    v = np.abs(values)
+    ok = np.isfinite(v)
+    return float(np.sum(v[ok] * widths[ok]))
+
+
+# ---------------------------------------------------------------- the summary
+def summarize(run: Path, settle_bands: dict | None = None,
+              prescribed_time_s: float | None = None) -> dict:
+    """The summary of a run, from its CSV logs (and meta.json when present) only."""
+    log, events, meta = read_run(run, settle_bands, prescribed_time_s)
     bands = meta["settle_bands"]
     tc = meta["prescribed_time_s"]
+    dt = meta.get("dt_s")
+    every = meta.get("log_every", 1) or 1
+    completed = meta.get("completed")
+    last_width = dt * every if (completed and dt) else 0.0
     summary = {
         "scenario": meta["scenario"],
         "plant": meta["plant"],
         "environment": meta["environment"],
         "trigger": meta["trigger"],
         "controller": meta["controller"],
-        "completed": meta["completed"],
+        "completed": completed,
         "stop_reason": meta.get("stop_reason"),
-        "t_end_s": float(log["t_s"].max()),
+        "t_end_s": float(log["t_s"].max()) if len(log) else None,
+        "dt_s": dt,
+        "log_every": every,
         "settle_bands": bands,
         "prescribed_time_s": tc,
         "uavs": [],
@@ -80,62 +185,142 @@ def summarize(run: Path) -> dict:
         t = rows["t_s"].to_numpy()
         entry = {"uav": int(uav), "tracking": {}, "constraints": {}, "events": {}}
         for name, col, ref, scale, unit in TRACKED:
-            err = (rows[col] - rows[ref]).to_numpy()
+            err = (rows[col] - rows[ref]).to_numpy() * scale
             band = bands[unit]
-            ts = settling_time(t, err * scale, band)
-            after_tc = np.abs(err[t >= tc]) * scale
+            ts = settling_time(t, err, band)
             entry["tracking"][name] = {
                 "band": band,
                 "unit": unit,
                 "settling_time_s": ts,
-                "max_abs_error_after_settling": None if ts is None else float(np.max(np.abs(err[t >= ts]) * scale)),
-                "max_abs_error_after_Tc": float(after_tc.max()) if after_tc.size else None,
-                "initial_error": float(err[0] * scale),
+                "max_abs_error_after_settling": None if ts is None else _finite_max(np.abs(err[t >= ts])),
+                "max_abs_error_after_Tc": _finite_max(np.abs(err[t >= tc])),
+                "max_abs_error": _finite_max(np.abs(err)),
+                "initial_error": float(err[0]),
             }
-            m = band_margins(rows[col].to_numpy(), rows[f"{name}_lo_{col.split('_')[-1]}"].to_numpy(),
-                             rows[f"{name}_hi_{col.split('_')[-1]}"].to_numpy()) * scale
+            si = col.split("_")[-1]
+            m = band_margins(rows[col].to_numpy(), rows[f"{name}_lo_{si}"].to_numpy(),
+                             rows[f"{name}_hi_{si}"].to_numpy()) * scale
+            bad = np.isfinite(m) & (m <= 0.0)
+            worst = _finite_min(m)
             entry["constraints"][name] = {
-                "violations": int(np.count_nonzero(m <= 0.0)),
-                "worst_margin": float(m.min()),
+                "violations": int(np.count_nonzero(bad)),
+                "first_violation_s": float(t[bad][0]) if bad.any() else None,
+                "worst_margin": worst,
+                "worst_margin_time_s": None if worst is None else float(t[np.argmin(np.where(np.isfinite(m), m, np.inf))]),
                 "unit": unit,
             }
         ev = events[events["uav"] == uav]
         for ch in CHANNELS:
             times = ev.loc[ev["channel"] == ch, "t_s"].to_numpy()
-            entry["events"][ch] = {"count": int(times.size), **inter_event_stats(times)}
-        entry["thrust_command_range_N"] = [float(rows["T_cmd_N"].min()), float(rows["T_cmd_N"].max())]
+            entry["events"][ch] = {"count": int(times.size), **inter_event_stats(times, dt)}
+        widths = hold_widths(t, last_width)
+        held_d = rows[[f"{s}_held_rad" for _, s in SURFACES]].to_numpy() * RAD2DEG
+        cmd_d = rows[[f"{s}_cmd_rad" for _, s in SURFACES]].to_numpy() * RAD2DEG
+        entry["effort"] = {
+            "thrust_Ns": _integral(rows["Tx_held_N"].to_numpy(), widths),
+            "surfaces_deg_s": float(sum(_integral(held_d[:, j], widths) for j in range(3))),
+            **{f"{name}_deg_s": _integral(held_d[:, j], widths) for j, (name, _) in enumerate(SURFACES)},
+        }
+        obs_cols = list(log.columns[2:log.columns.get_loc("V_d_mps")])
+        held_cols = ["Tx_held_N"] + [f"{s}_held_rad" for _, s in SURFACES]
+        rates = rows[["p_radps", "q_radps", "r_radps"]].to_numpy() * RAD2DEG
+        entry["peaks"] = {
+            "thrust_held_N": _finite_max(np.abs(rows["Tx_held_N"].to_numpy())),
+            "thrust_cmd_N": _finite_max(np.abs(rows["T_cmd_N"].to_numpy())),
+            "surface_held_deg": _finite_max(np.abs(held_d)),
+            "surface_cmd_deg": _finite_max(np.abs(cmd_d)),
+            "rate_degps": _finite_max(np.abs(rates)),
+            "finite": bool(np.all(np.isfinite(rows[obs_cols + held_cols].to_numpy()))),
+        }
+        entry["thrust_command_range_N"] = [_finite_min(rows["T_cmd_N"]), _finite_max(rows["T_cmd_N"])]
         entry["final_adaptive"] = {c: float(rows[c].iloc[-1]) for c in adaptive}
         summary["uavs"].append(entry)
-    return summary
+    summary["team"] = team_summary(summary)
+    return clean(summary)
+
+
+def team_summary(summary: dict) -> dict:
+    """Over all UAVs: the latest settling time (None if some variable never settles), the
+    largest errors after settling and after Tc per unit, violations, smallest margins and
+    events per channel."""
+    uavs = summary["uavs"]
+    out = {"settling_time_s": None, "max_abs_error_after_settling": {}, "max_abs_error_after_Tc": {},
+           "violations": 0, "worst_margin": {}, "events": {ch: 0 for ch in CHANNELS}}
+    if not uavs:
+        return out
+    ts = [tr["settling_time_s"] for u in uavs for tr in u["tracking"].values()]
+    out["settling_time_s"] = None if any(s is None for s in ts) else max(ts)
+    for unit in ("m/s", "deg"):
+        for key in ("max_abs_error_after_settling", "max_abs_error_after_Tc"):
+            vals = [tr[key] for u in uavs for tr in u["tracking"].values()
+                    if tr["unit"] == unit and tr[key] is not None]
+            out[key][unit] = max(vals) if vals else None
+        vals = [c["worst_margin"] for u in uavs for c in u["constraints"].values()
+                if c["unit"] == unit and c["worst_margin"] is not None]
+        out["worst_margin"][unit] = min(vals) if vals else None
+    out["violations"] = sum(c["violations"] for u in uavs for c in u["constraints"].values())
+    for ch in CHANNELS:
+        out["events"][ch] = sum(u["events"][ch]["count"] for u in uavs)
+    return out
 
 
 def write_summary(run: Path) -> dict:
     summary = summarize(run)
-    (Path(run) / SUMMARY_FILE).write_text(json.dumps(summary, indent=2) + "\n")
+    (run_dir(run) / SUMMARY_FILE).write_text(json.dumps(summary, indent=2) + "\n")
     return summary
 
 
+def compare_with_file(summary: dict, run: Path) -> str:
+    """'identical', 'differs' or 'absent': the summary against the run's summary.json."""
+    path = run_dir(run) / SUMMARY_FILE
+    if not path.is_file():
+        return "absent"
+    return "identical" if json.loads(path.read_text()) == summary else "differs"
+
+
+# ---------------------------------------------------------------- the table
+def _f(x, fmt: str, none: str = "-") -> str:
+    return none if x is None else format(x, fmt)
+
+
 def format_summary(summary: dict) -> str:
-    """The summary as a plain-text table."""
+    """The summary as plain-text tables."""
+    stop = summary.get("stop_reason")
     lines = [
         f"run: {summary['scenario']}  plant: {summary['plant']} ({summary['environment']})  "
         f"trigger: {summary['trigger']}  controller: {summary['controller']}",
-        f"t_end = {summary['t_end_s']:.3f} s  completed: {summary['completed']}"
-        + (f"  stopped: {summary['stop_reason']}" if summary["stop_reason"] else ""),
+        f"t_end = {_f(summary['t_end_s'], '.3f')} s  completed: {summary['completed']}"
+        + (f"  stopped: {stop}" if stop else ""),
+        f"settling bands: {summary['settle_bands']['m/s']:g} m/s, {summary['settle_bands']['deg']:g} deg;"
+        f"  Tc = {summary['prescribed_time_s']:g} s",
         "",
-        f"{'UAV':>3} {'var':>5} {'band':>6} {'settle [s]':>10} {'max err >Tc':>11} {'viol':>5} {'margin':>8}",
+        f"{'UAV':>3} {'var':>5} {'unit':>4} {'settle [s]':>10} {'max err >settle':>15} {'max err >Tc':>11} "
+        f"{'viol':>6} {'margin':>9}",
     ]
     for u in summary["uavs"]:
         for name, tr in u["tracking"].items():
             c = u["constraints"][name]
-            ts = "never" if tr["settling_time_s"] is None else f"{tr['settling_time_s']:.3f}"
-            mx = "-" if tr["max_abs_error_after_Tc"] is None else f"{tr['max_abs_error_after_Tc']:.4f}"
-            lines.append(f"{u['uav']:>3} {name:>5} {tr['band']:>4g}{tr['unit']:<3}{ts:>9} {mx:>11} "
-                         f"{c['violations']:>5} {c['worst_margin']:>8.3f}")
-    lines += ["", f"{'UAV':>3} {'channel':>9} {'events':>7} {'min gap [s]':>12} {'median gap [s]':>15}"]
+            lines.append(
+                f"{u['uav']:>3} {name:>5} {tr['unit']:>4} {_f(tr['settling_time_s'], '.3f', 'never'):>10} "
+                f"{_f(tr['max_abs_error_after_settling'], '.4f'):>15} {_f(tr['max_abs_error_after_Tc'], '.4f'):>11} "
+                f"{c['violations']:>6} {_f(c['worst_margin'], '.3f'):>9}")
+    lines += ["", f"{'UAV':>3} {'channel':>9} {'events':>7} {'min gap [s]':>12} {'median gap [s]':>15} "
+                  f"{'1-step gaps':>11}"]
     for u in summary["uavs"]:
         for ch, e in u["events"].items():
-            mn = "-" if e["min_inter_event_s"] is None else f"{e['min_inter_event_s']:.4f}"
-            md = "-" if e["median_inter_event_s"] is None else f"{e['median_inter_event_s']:.4f}"
-            lines.append(f"{u['uav']:>3} {ch:>9} {e['count']:>7} {mn:>12} {md:>15}")
+            share = "-" if e["one_step_share"] is None else f"{100 * e['one_step_share']:.1f} %"
+            lines.append(f"{u['uav']:>3} {ch:>9} {e['count']:>7} {_f(e['min_inter_event_s'], '.4f'):>12} "
+                         f"{_f(e['median_inter_event_s'], '.4f'):>15} {share:>11}")
+    lines += ["", f"{'UAV':>3} {'int|T| [kN s]':>14} {'int|delta| [deg s]':>19} {'peak |T| [N]':>13} "
+                  f"{'peak |delta| [deg]':>19} {'peak |w| [deg/s]':>17} {'finite':>6}"]
+    for u in summary["uavs"]:
+        e, p = u["effort"], u["peaks"]
+        lines.append(f"{u['uav']:>3} {e['thrust_Ns'] / 1e3:>14.3f} {e['surfaces_deg_s']:>19.2f} "
+                     f"{_f(p['thrust_held_N'], '.1f'):>13} {_f(p['surface_held_deg'], '.2f'):>19} "
+                     f"{_f(p['rate_degps'], '.2f'):>17} {str(p['finite']):>6}")
+    team = summary.get("team")
+    if team:
+        lines += ["", f"team: settling {_f(team['settling_time_s'], '.3f', 'never')} s, "
+                      f"violations {team['violations']}, events thrust {team['events']['thrust']}, "
+                      f"surfaces {team['events']['surfaces']}"]
     return "\n".join(lines)

@@ -33,13 +33,89 @@ def _run(args) -> int:
     from ptetc_fdm.analysis import format_summary
 
     scen = sc.load(args.scenario)
-    setup = runner.build(scen, plant=args.plant, trigger=args.trigger, environment=args.environment)
-    out = Path(args.out) if args.out else Path("runs") / f"{scen.name}-{setup.plant_kind}-{setup.thrust_trigger.name}"
+    setup = runner.build(scen, plant=args.plant, trigger=args.trigger, environment=args.environment,
+                         law=args.controller)
+    law = setup.scenario.controller.law
+    out = Path(args.out) if args.out else Path("runs") / (
+        f"{scen.name}-{setup.plant_kind}-{setup.thrust_trigger.name}" + ("-baseline" if law == "baseline" else ""))
     try:
         summary = runner.run(setup, out, progress=not args.quiet)
     finally:
         print(f"wrote {out}/log.csv, events.csv, meta.json, summary.json, figures/")
     print(format_summary(summary))
+    return 0
+
+
+def _analyze(args) -> int:
+    import json
+
+    from ptetc_fdm.analysis import compare_with_file, format_summary, run_dir, summarize
+
+    path = Path(args.run)
+    if not path.exists():
+        raise ConfigError(path, "", "no such run directory or log.csv")
+    bands = {k: v for k, v in (("m/s", args.settle_speed), ("deg", args.settle_angle)) if v is not None}
+    try:
+        summary = summarize(path, settle_bands=bands or None, prescribed_time_s=args.tc)
+    except FileNotFoundError as exc:
+        raise ConfigError(path, "", str(exc)) from None
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        print(format_summary(summary))
+    if args.write:
+        (run_dir(path) / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+        print(f"wrote {run_dir(path)}/summary.json")
+        return 0
+    state = compare_with_file(summary, path)
+    if not args.json:
+        print(f"\nsummary.json: {state}" + (" (recomputed with other settings or from other logs)"
+                                             if state == "differs" else ""))
+    return 1 if (args.check and state != "identical") else 0
+
+
+def _plot(args) -> int:
+    from ptetc_fdm.analysis import run_dir
+    from ptetc_fdm.plots import plot_runs
+
+    dirs = [run_dir(Path(r)) for r in args.runs]
+    for d in dirs:
+        if not (d / "log.csv").is_file() or not (d / "events.csv").is_file():
+            raise ConfigError(d, "", "not a run directory (log.csv and events.csv needed)")
+    if args.out:
+        out = Path(args.out)
+    elif len(dirs) == 1:
+        out = dirs[0] / "figures"
+    else:
+        out = dirs[0].parent / ("overlay-" + "-vs-".join(d.name for d in dirs))
+    labels = args.labels.split(",") if args.labels else None
+    if labels is not None and len(labels) != len(dirs):
+        raise ConfigError("--labels", "", f"{len(labels)} labels for {len(dirs)} runs")
+    files = plot_runs(dirs, out, labels)
+    print("wrote " + ", ".join(str(f) for f in files))
+    return 0
+
+
+def _compare(args) -> int:
+    from ptetc_fdm import scenario as sc
+    from ptetc_fdm.compare import PLANTS, REPORT_FILE, compare, format_claims
+
+    scen = sc.load(args.scenario)
+    if scen.controller is None:
+        raise ConfigError(args.scenario, "controller", "a comparison needs a controller section")
+    out = Path(args.out) if args.out else Path("runs") / f"{scen.name}-compare"
+    plants = tuple(args.plants.split(",")) if args.plants else PLANTS
+    bad = [p for p in plants if p not in PLANTS]
+    if bad:
+        raise ConfigError("--plants", "", f"unknown plant(s) {', '.join(bad)}; expected {', '.join(PLANTS)}")
+    report = compare(args.scenario, out, jobs=args.jobs, environment=args.environment,
+                     plants=plants, progress=not args.quiet, report_only=args.report_only)
+    print(format_claims(report))
+    print(f"wrote {out}/{REPORT_FILE}, report.csv, report.json, figures/ and one directory per run")
+    failed = [r["name"] for r in report["runs"] if r["status"] == "failed"]
+    if failed:
+        print(f"ptetc: failed runs: {', '.join(failed)}", file=sys.stderr)
+        return 1
     return 0
 
 
@@ -71,8 +147,40 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--trigger", choices=("periodic", "fixed", "relative"), help="default: the scenario's")
     p.add_argument("--environment", choices=("matched", "standard"), help="JSBSim environment")
     p.add_argument("--out", help="output directory (default runs/<name>-<plant>-<trigger>)")
+    p.add_argument("--controller", choices=("ptetc", "baseline"),
+                   help="the law (default: the scenario's controller.law)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_run)
+
+    p = sub.add_parser("analyze", help="a run's summary recomputed from its log.csv and events.csv")
+    p.add_argument("run", help="run directory (or its log.csv)")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    p.add_argument("--check", action="store_true", help="exit 1 unless it equals the run's summary.json")
+    p.add_argument("--write", action="store_true", help="(re)write the run's summary.json")
+    p.add_argument("--settle-speed", type=float, help="settling band in m/s (default: meta.json's, else 0.5)")
+    p.add_argument("--settle-angle", type=float, help="settling band in deg (default: meta.json's, else 0.5)")
+    p.add_argument("--tc", type=float, help="Tc in s for the errors after Tc (default: meta.json's, else 3)")
+    p.set_defaults(func=_analyze)
+
+    p = sub.add_parser("plot", help="the figure set of one run, or overlays of several")
+    p.add_argument("runs", nargs="+", help="run directories (or their log.csv)")
+    p.add_argument("--out", help="output folder (default: RUN/figures for one run, "
+                                 "<parent>/overlay-<a>-vs-<b> for several)")
+    p.add_argument("--labels", help="comma-separated legend labels, one per run "
+                                    "(default: what differs in meta.json)")
+    p.set_defaults(func=_plot)
+
+    p = sub.add_parser("compare", help="{analytic, jsbsim} x {periodic, fixed, relative} and the "
+                                       "baseline, with a report")
+    p.add_argument("scenario")
+    p.add_argument("--out", help="output directory (default runs/<name>-compare)")
+    p.add_argument("--jobs", type=int, default=2, help="parallel runs (default 2; 1: in this process)")
+    p.add_argument("--environment", choices=("matched", "standard"), help="JSBSim environment")
+    p.add_argument("--plants", help="comma-separated subset of analytic,jsbsim (default both)")
+    p.add_argument("--report-only", action="store_true",
+                   help="do not run: write the report from the run directories already in --out")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_compare)
 
     p = sub.add_parser("validate", help="check a scenario file")
     p.add_argument("scenario")

@@ -96,11 +96,22 @@ def triggers(scenario: Scenario, kind: str | None = None) -> tuple[TriggerSpec, 
 
 
 def build(scenario: Scenario, plant: str | None = None, trigger: str | None = None,
-          environment: str | None = None) -> Setup:
-    """Every object of a closed-loop run; raises ConfigError naming the field at fault."""
+          environment: str | None = None, law: str | None = None) -> Setup:
+    """Every object of a closed-loop run; raises ConfigError naming the field at fault.
+
+    ``law`` ('ptetc' | 'baseline') overrides controller.law (the Setup's scenario then
+    carries the law used). The baseline with ``sampling: periodic`` is sampled every
+    step unless ``trigger`` is given explicitly."""
     if scenario.controller is None:
         raise ConfigError(scenario.source, "controller", "a closed-loop run needs a controller section")
+    if law is not None and law != scenario.controller.law:
+        if law not in ("ptetc", "baseline"):
+            raise ConfigError(scenario.source, "controller.law", f"unknown law {law!r}")
+        scenario = scenario.with_changes(
+            controller={**scenario.controller.model_dump(), "law": law})
     spec = scenario.controller
+    if spec.law == "baseline" and trigger is None and spec.baseline.sampling == "periodic":
+        trigger = "periodic"
     params = load_params(coefficient_file(scenario.aircraft), scenario.rate_convention)
     grid = np.arange(scenario.n_steps) * scenario.dt_s
     refs = sample_references(scenario, grid)
@@ -108,6 +119,10 @@ def build(scenario: Scenario, plant: str | None = None, trigger: str | None = No
     top = scenario.graph()
     dist = scenario.disturbance_model().sample(grid)
     thrust_tr, surf_tr = triggers(scenario, trigger)
+    if spec.law == "baseline":
+        controller = _build_baseline(scenario, params, top, refs, thrust_tr, surf_tr)
+        return Setup(scenario, params, plant or scenario.plant, environment or scenario.environment,
+                     grid, refs, bands, dist, thrust_tr, surf_tr, controller)
     c = spec.constants
     try:
         rbf_v = grid_net(spec.rbf_speed.centres, spec.rbf_speed.widths)
@@ -128,6 +143,32 @@ def build(scenario: Scenario, plant: str | None = None, trigger: str | None = No
         raise _config_error(scenario, "controller", err) from None
     return Setup(scenario, params, plant or scenario.plant, environment or scenario.environment,
                  grid, refs, bands, dist, thrust_tr, surf_tr, controller)
+
+
+def _build_baseline(scenario: Scenario, params, top, refs, thrust_tr, surf_tr):
+    """The comparison controller of controller.baseline (betas from controller.gains unless given)."""
+    from ptetc_fdm.control import baseline as B
+
+    spec = scenario.controller
+    bs = spec.baseline
+    betas = {}
+    for name in ("beta1", "beta2", "beta3", "beta4"):
+        value = getattr(bs, name)
+        betas[name] = spec.gains.get(name) if value is None else value
+        if betas[name] is None:
+            raise ConfigError(scenario.source, f"controller.baseline.{name}",
+                              "not given here nor in controller.gains")
+    try:
+        gains = B.make_gains(scenario.n_uav, bs.k_v, bs.k_vi, bs.k_att, bs.k_rate, **betas)
+    except ValueError as err:
+        raise _config_error(scenario, "controller.baseline", err) from None
+    try:
+        return B.build_baseline(params, P.Graph(top.adjacency, top.leader), gains, refs,
+                                scenario.dt_s, thrust_tr, surf_tr, filter_tau_s=bs.filter_tau_s,
+                                cross_term=bs.cross_term, neighbour=spec.neighbour,
+                                filter_init=spec.filter_init)
+    except ValueError as err:
+        raise _config_error(scenario, "controller.baseline", err) from None
 
 
 def log_table(setup: Setup, rec: ArrayRecorder, every: int):

@@ -194,10 +194,37 @@ class RBFSpec(_Strict):
     widths: list[float]
 
 
-class ControllerSpec(_Strict):
-    """The law and its options (docs/controller.md section 9 says what each does)."""
+class BaselineSpec(_Strict):
+    """The comparison controller (``law: baseline``; docs/analysis.md): command-filtered
+    backstepping with linear gains. Each gain is a number (all UAVs) or one per UAV;
+    k_att and k_rate may also be per axis ([roll, pitch, yaw] / [p, q, r], or per UAV
+    [[a, b, c], ...]). beta1..beta4 default to the prescribed-time law's (controller.gains).
+    ``sampling: periodic`` sends every step whatever triggers.kind says (the comparison
+    controller of the paper's Fig. 3 is sampled); ``scenario`` uses the scenario's rule."""
 
-    law: Literal["ptetc"] = "ptetc"
+    k_v: float | list[float] = Field(default=2.0, description="speed loop, 1/s")
+    k_vi: float | list[float] = Field(default=0.0, description="speed integral, 1/s^2 (0: none)")
+    k_att: float | list[float] | list[list[float]] = Field(default=5.0, description="attitude loop, 1/s")
+    k_rate: float | list[float] | list[list[float]] = Field(default=25.0, description="rate loop, 1/s")
+    filter_tau_s: float = Field(default=0.01, gt=0.0, description="first-order command filter")
+    cross_term: bool = True
+    sampling: Literal["periodic", "scenario"] = "periodic"
+    beta1: float | list[float] | None = None
+    beta2: float | list[float] | None = None
+    beta3: float | list[float] | None = None
+    beta4: float | list[float] | None = None
+
+
+class ControllerSpec(_Strict):
+    """The law and its options (docs/controller.md section 9 says what each does).
+
+    ``law: ptetc`` is the prescribed-time law; ``law: baseline`` the comparison
+    controller of the ``baseline`` block (the ptetc fields stay required: the
+    baseline takes its consensus weights from them unless given, and Tc_s is the
+    instant after which both are scored)."""
+
+    law: Literal["ptetc", "baseline"] = "ptetc"
+    baseline: BaselineSpec = BaselineSpec()
     surface_law: Literal["certainty_equivalence", "paper"] = "certainty_equivalence"
     neighbour: Literal["model", "finite_difference", "none"] = "model"
     band_mapping: Literal["network", "agent"] = "network"
