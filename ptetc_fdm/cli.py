@@ -109,7 +109,8 @@ def _compare(args) -> int:
     if bad:
         raise ConfigError("--plants", "", f"unknown plant(s) {', '.join(bad)}; expected {', '.join(PLANTS)}")
     report = compare(args.scenario, out, jobs=args.jobs, environment=args.environment,
-                     plants=plants, progress=not args.quiet, report_only=args.report_only)
+                     plants=plants, progress=not args.quiet, report_only=args.report_only,
+                     resume=args.resume)
     print(format_claims(report))
     print(f"wrote {out}/{REPORT_FILE}, report.csv, report.json, figures/ and one directory per run")
     failed = [r["name"] for r in report["runs"] if r["status"] == "failed"]
@@ -179,6 +180,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plants", help="comma-separated subset of analytic,jsbsim (default both)")
     p.add_argument("--report-only", action="store_true",
                    help="do not run: write the report from the run directories already in --out")
+    p.add_argument("--resume", action="store_true",
+                   help="keep the runs already finished in --out (same scenario), run the others")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_compare)
 
