@@ -21,7 +21,7 @@ from ptetc_fdm.control.rbf import grid_net
 from ptetc_fdm.control.triggers import TriggerSpec, make_trigger
 from ptetc_fdm.errors import ConfigError, SimulationStopped
 from ptetc_fdm.plants import OBS_NAMES, make_plant
-from ptetc_fdm.record import write_table_csv
+from ptetc_fdm.record import MAX_VALUE_BYTES, format_events, write_table_csv
 from ptetc_fdm.references import AttitudeReference, SpeedReference, signal
 from ptetc_fdm.scenario import DEG, Scenario
 from ptetc_fdm.simulate import ArrayRecorder, run_closed_loop
@@ -189,7 +189,27 @@ def log_table(setup: Setup, rec: ArrayRecorder, every: int):
 
 
 def write_events(path: Path, rec: ArrayRecorder) -> None:
-    """One row per event: time, UAV, channel and the value sent (blank for the other channel)."""
+    """One row per event: time, UAV, channel and the value sent (blank for the other channel).
+
+    Rows in time order, then UAV, thrust before surfaces; values '%.10g' (compiled,
+    :func:`ptetc_fdm.record.format_events`; Python's own formatting if a value needs it)."""
+    n = rec.n
+    fired_t, fired_s = rec.fired_thrust[:n], rec.fired_surf[:n]
+    n_events = int(fired_t.sum()) + int(fired_s.sum())
+    buf = np.empty(n_events * 4 * (MAX_VALUE_BYTES + 1) + 64 * n_events + 64, dtype=np.uint8)
+    used = format_events(np.ascontiguousarray(rec.t[:n]), np.ascontiguousarray(fired_t),
+                         np.ascontiguousarray(fired_s), np.ascontiguousarray(rec.thrust_held[:n]),
+                         np.ascontiguousarray(rec.surf_held[:n]), n, buf)
+    if used < 0:
+        return _write_events_python(path, rec)
+    with open(path, "wb") as f:
+        f.write((",".join(EVENT_COLUMNS) + "\n").encode("latin1"))
+        f.write(buf[:used].tobytes())
+
+
+def _write_events_python(path: Path, rec: ArrayRecorder) -> None:
+    """write_events by Python's own formatting (the reference; used for the values the
+    compiled formatter leaves to Python)."""
     lines = [",".join(EVENT_COLUMNS)]
     t_t, i_t, v_t = rec.events("thrust")
     t_d, i_d, v_d = rec.events("surfaces")

@@ -21,6 +21,14 @@ A stop raises :class:`ptetc_fdm.errors.SimulationStopped` with one line naming t
 UAV, the variable, the time and the value; the exception carries ``result`` (a
 :class:`RunResult` of everything up to the stop, the recorder included) and
 ``uav`` (1-based), ``variable``, ``time``, ``value``, ``step``.
+
+Two implementations of the same loop. When the controller offers a compiled
+per-step kernel (``kernel_data``, as :class:`ptetc_fdm.control.ptetc.PTETCController`
+does) and the recorder is an :class:`ArrayRecorder`, steps 1-6 run in one compiled
+call (:func:`step_core`) and only ``plant.step`` (and the stop messages) stay in
+Python: the plant stays behind its interface, whatever it is. Otherwise (another
+controller or recorder) the loop below calls ``controller.compute`` and
+``recorder.record`` step by step. Both give the same rows, stops and messages.
 """
 
 from __future__ import annotations
@@ -30,9 +38,10 @@ from typing import Callable, NamedTuple, Optional
 import numpy as np
 
 from ptetc_fdm.control.ptetc import BAND_VARIABLES, N_SIGNALS, SIGNAL_NAMES, StateBands
-from ptetc_fdm.control.ptetc import thresholds_from_triggers
+from ptetc_fdm.control.ptetc import kernel_step, thresholds_from_triggers
 from ptetc_fdm.control.triggers import TriggerSpec, fires, hold
 from ptetc_fdm.errors import SimulationStopped
+from ptetc_fdm.jit import kernel
 from ptetc_fdm.plants.base import OBS_NAMES
 
 #: Observation columns of the banded variables (V, roll, pitch, yaw).
@@ -59,10 +68,13 @@ class BandMonitor:
     def __init__(self, bands: StateBands):
         self.bands = bands
         n = bands.lo.shape[1]
-        self.violations = np.zeros((n, 4), dtype=np.int64)
-        self.worst = np.full((n, 4), np.inf)
-        self.worst_step = np.full((n, 4), -1, dtype=np.int64)
-        self.margin = np.zeros((n, 4))
+        # Two buffers (what the compiled loop takes): (worst, margin) and (violations, worst_step).
+        self._f = np.zeros((n, 4, 2))
+        self._i = np.zeros((n, 4, 2), dtype=np.int64)
+        self.worst, self.margin = self._f[:, :, 0], self._f[:, :, 1]
+        self.violations, self.worst_step = self._i[:, :, 0], self._i[:, :, 1]
+        self.worst[:] = np.inf
+        self.worst_step[:] = -1
         self.steps = 0
 
     def check(self, k: int, obs) -> np.ndarray:
@@ -74,8 +86,8 @@ class BandMonitor:
         m = self.margin
         self.violations += ~(m > 0.0)
         better = m < self.worst
-        self.worst = np.where(better, m, self.worst)
-        self.worst_step = np.where(better, k, self.worst_step)
+        self.worst[better] = m[better]
+        self.worst_step[better] = k
         self.steps += 1
         return m
 
@@ -104,16 +116,22 @@ class ArrayRecorder:
     def __init__(self, n_steps: int, n_uav: int, n_signals: int = N_SIGNALS):
         self.n = 0
         self.t = np.full(n_steps, np.nan)
-        self.obs = np.full((n_steps, n_uav, len(OBS_NAMES)), np.nan)
-        self.thrust_cmd = np.full((n_steps, n_uav), np.nan)
-        self.surf_cmd = np.full((n_steps, n_uav, 3), np.nan)
-        self.thrust_held = np.full((n_steps, n_uav), np.nan)
-        self.surf_held = np.full((n_steps, n_uav, 3), np.nan)
-        self.fired_thrust = np.zeros((n_steps, n_uav), dtype=bool)
-        self.fired_surf = np.zeros((n_steps, n_uav), dtype=bool)
-        self.signals = np.full((n_steps, n_uav, n_signals), np.nan)
-        self.domain_margin = np.full((n_steps, n_uav, 4), np.nan)
-        self.state_margin = np.full((n_steps, n_uav, 4), np.nan)
+        # One float buffer (K, N, W) and one bool buffer (K, N, 2) with the arrays as views
+        # (what the compiled loop writes; the layout is _recorder_columns).
+        cols = _recorder_columns(n_signals)
+        self._f = np.full((n_steps, n_uav, cols[-1]), np.nan)
+        self._b = np.zeros((n_steps, n_uav, 2), dtype=bool)
+        f = self._f
+        self.obs = f[:, :, cols[0]:cols[1]]
+        self.thrust_cmd = f[:, :, cols[1]]
+        self.surf_cmd = f[:, :, cols[2]:cols[3]]
+        self.thrust_held = f[:, :, cols[3]]
+        self.surf_held = f[:, :, cols[4]:cols[5]]
+        self.signals = f[:, :, cols[5]:cols[6]]
+        self.domain_margin = f[:, :, cols[6]:cols[7]]
+        self.state_margin = f[:, :, cols[7]:cols[8]]
+        self.fired_thrust = self._b[:, :, 0]
+        self.fired_surf = self._b[:, :, 1]
 
     def record(self, k, t, obs, thrust_cmd, surf_cmd, thrust_held, surf_held,
                fired_thrust, fired_surf, signals, domain_margin, state_margin):
@@ -144,6 +162,14 @@ class ArrayRecorder:
             raise ValueError(f"channel must be 'thrust' or 'surfaces', got {channel!r}")
         k, i = np.nonzero(fired)
         return self.t[k], i, value[k, i]
+
+
+def _recorder_columns(n_signals: int) -> tuple:
+    """Column starts in ArrayRecorder's float buffer: obs, thrust_cmd, surf_cmd,
+    thrust_held, surf_held, signals, domain_margin, state_margin, and the width."""
+    n_obs = len(OBS_NAMES)
+    return (0, n_obs, n_obs + 1, n_obs + 4, n_obs + 5, n_obs + 8, n_obs + 8 + n_signals,
+            n_obs + 12 + n_signals, n_obs + 16 + n_signals)
 
 
 class RunResult(NamedTuple):
@@ -191,6 +217,36 @@ def _first_bad(mask):
     """(i, j) of the first True in a 2-D mask."""
     idx = np.argwhere(mask)[0]
     return int(idx[0]), int(idx[1])
+
+
+# The stops, one function per kind: (message, uav 1-based, variable, value).
+def _obs_stop(i, j, obs, k, t):
+    msg = (f"UAV {i + 1}: {OBS_NAMES[j]} = {obs[i, j]} is not finite at t = {t:.3f} s "
+           f"(step {k})")
+    return msg, i + 1, OBS_NAMES[j], float(obs[i, j])
+
+
+def _band_stop(i, j, obs, bands, k, t):
+    return (_band_message(i, j, obs, bands, k, t), i + 1, BAND_VARIABLES[j],
+            float(obs[i, BAND_OBS_COLUMNS[j]]))
+
+
+def _domain_stop(i, j, signals, k, t):
+    e = signals[i, (0, 7, 8, 9)[j]]
+    scale = _DISPLAY[j][2]
+    msg = (f"UAV {i + 1}: consensus error of {BAND_VARIABLES[j]} = {e * scale:.6g} "
+           f"{_DISPLAY[j][1]} left its transform domain (eq. 11) at t = {t:.3f} s "
+           f"(step {k})")
+    return msg, i + 1, f"e_{BAND_VARIABLES[j]}", float(e)
+
+
+def _command_stop(i, j, cmd_t, cmd_d, k, t):
+    """j < 0: the thrust command of UAV i; else surface j."""
+    if j < 0:
+        var, val = "Tx command", float(cmd_t[i])
+    else:
+        var, val = ("aileron", "elevator", "rudder")[j] + " command", float(cmd_d[i, j])
+    return f"UAV {i + 1}: {var} = {val} is not finite at t = {t:.3f} s (step {k})", i + 1, var, val
 
 
 def run_closed_loop(plant, controller, thrust_trigger: TriggerSpec, surface_trigger: TriggerSpec,
@@ -249,10 +305,31 @@ def run_closed_loop(plant, controller, thrust_trigger: TriggerSpec, surface_trig
     monitor = BandMonitor(state_bands)
     held_t = np.zeros(n) if thrust0 is None else np.array(thrust0, dtype=float).reshape(n)
     held_d = np.zeros((n, 3)) if surf0 is None else np.array(surf0, dtype=float).reshape(n, 3)
-    nan_t, nan_d = np.full(n, np.nan), np.full((n, 3), np.nan)
-    no_fire = np.zeros(n, dtype=bool)
     obs = plant.reset(x0, held_t.copy(), held_d.copy())
     controller.reset()
+    args = (plant, controller, thrust_trigger, surface_trigger, grid, disturbances, state_bands,
+            recorder, on_step, stop_on_band_exit, monitor, held_t, held_d, obs)
+    if _compiled_loop_applies(controller, recorder, n_steps, n):
+        return _run_compiled(*args)
+    return _run_python(*args)
+
+
+def _compiled_loop_applies(controller, recorder, n_steps, n) -> bool:
+    """The compiled per-step core needs the controller's kernel and an ArrayRecorder
+    with room for the run (it writes the recorder's arrays directly)."""
+    return (hasattr(controller, "kernel_data") and type(recorder) is ArrayRecorder
+            and recorder.t.shape[0] >= n_steps and recorder.obs.shape[1:] == (n, len(OBS_NAMES))
+            and recorder.signals.shape[1:] == np.shape(controller.signals) == (n, N_SIGNALS)
+            and np.shape(controller.margins) == (n, 4))
+
+
+def _run_python(plant, controller, thrust_trigger, surface_trigger, grid, disturbances,
+                state_bands, recorder, on_step, stop_on_band_exit, monitor, held_t, held_d, obs):
+    """The loop step by step in Python: any controller with compute(), any recorder."""
+    n_steps, n = grid.shape[0], held_t.shape[0]
+    d_v, d_w = disturbances
+    nan_t, nan_d = np.full(n, np.nan), np.full((n, 3), np.nan)
+    no_fire = np.zeros(n, dtype=bool)
 
     def result(k, msg):
         return RunResult(k, obs, monitor, recorder, msg)
@@ -262,46 +339,36 @@ def run_closed_loop(plant, controller, thrust_trigger: TriggerSpec, surface_trig
         # 1. measure
         if not np.all(np.isfinite(obs)):
             i, j = _first_bad(~np.isfinite(obs))
-            msg = (f"UAV {i + 1}: {OBS_NAMES[j]} = {obs[i, j]} is not finite at t = {t:.3f} s "
-                   f"(step {k})")
+            msg, uav, var, val = _obs_stop(i, j, obs, k, t)
             recorder.record(k, t, obs, nan_t, nan_d, held_t, held_d, no_fire, no_fire,
                             np.full_like(controller.signals, np.nan), np.full((n, 4), np.nan),
                             np.full((n, 4), np.nan))
-            raise _stop(msg, i + 1, OBS_NAMES[j], t, float(obs[i, j]), k, result(k + 1, msg))
+            raise _stop(msg, uav, var, t, val, k, result(k + 1, msg))
         # 2. band monitor
         smargin = monitor.check(k, obs).copy()
         if stop_on_band_exit and np.any(smargin <= 0.0):
             i, j = _first_bad(smargin <= 0.0)
-            msg = _band_message(i, j, obs, state_bands, k, t)
+            msg, uav, var, val = _band_stop(i, j, obs, state_bands, k, t)
             recorder.record(k, t, obs, nan_t, nan_d, held_t, held_d, no_fire, no_fire,
                             np.full_like(controller.signals, np.nan), np.full((n, 4), np.nan),
                             smargin)
-            raise _stop(msg, i + 1, BAND_VARIABLES[j], t, float(obs[i, BAND_OBS_COLUMNS[j]]),
-                        k, result(k + 1, msg))
+            raise _stop(msg, uav, var, t, val, k, result(k + 1, msg))
         # 3. control
         cmd_t, cmd_d = controller.compute(k, t, obs, held_t, held_d)
         dmargin = controller.margins
         if np.any(~(dmargin > 0.0)):
             i, j = _first_bad(~(dmargin > 0.0))
-            e = controller.signals[i, (0, 7, 8, 9)[j]]
-            scale = _DISPLAY[j][2]
-            msg = (f"UAV {i + 1}: consensus error of {BAND_VARIABLES[j]} = {e * scale:.6g} "
-                   f"{_DISPLAY[j][1]} left its transform domain (eq. 11) at t = {t:.3f} s "
-                   f"(step {k})")
+            msg, uav, var, val = _domain_stop(i, j, controller.signals, k, t)
             recorder.record(k, t, obs, cmd_t, cmd_d, held_t, held_d, no_fire, no_fire,
                             controller.signals, dmargin, smargin)
-            raise _stop(msg, i + 1, f"e_{BAND_VARIABLES[j]}", t, float(e), k, result(k + 1, msg))
+            raise _stop(msg, uav, var, t, val, k, result(k + 1, msg))
         bad_t, bad_d = ~np.isfinite(cmd_t), ~np.isfinite(cmd_d)
         if np.any(bad_t) or np.any(bad_d):
-            if np.any(bad_t):
-                i, var, val = int(np.argmax(bad_t)), "Tx command", float(cmd_t[np.argmax(bad_t)])
-            else:
-                i, j = _first_bad(bad_d)
-                var, val = ("aileron", "elevator", "rudder")[j] + " command", float(cmd_d[i, j])
-            msg = f"UAV {i + 1}: {var} = {val} is not finite at t = {t:.3f} s (step {k})"
+            i, j = (int(np.argmax(bad_t)), -1) if np.any(bad_t) else _first_bad(bad_d)
+            msg, uav, var, val = _command_stop(i, j, cmd_t, cmd_d, k, t)
             recorder.record(k, t, obs, cmd_t, cmd_d, held_t, held_d, no_fire, no_fire,
                             controller.signals, dmargin, smargin)
-            raise _stop(msg, i + 1, var, t, val, k, result(k + 1, msg))
+            raise _stop(msg, uav, var, t, val, k, result(k + 1, msg))
         # 4-5. trigger and hold
         f_t = fires(thrust_trigger, cmd_t, held_t, k == 0)
         f_d = fires(surface_trigger, cmd_d, held_d, k == 0)
@@ -315,6 +382,136 @@ def run_closed_loop(plant, controller, thrust_trigger: TriggerSpec, surface_trig
         # 7. plant
         obs = plant.step(held_t, held_d, d_v[k], d_w[k])
     return RunResult(n_steps, obs, monitor, recorder, None)
+
+
+def _run_compiled(plant, controller, thrust_trigger, surface_trigger, grid, disturbances,
+                  state_bands, recorder, on_step, stop_on_band_exit, monitor, held_t, held_d, obs):
+    """The same loop with steps 1-6 in :func:`step_core`; plant.step stays in Python."""
+    n_steps, n = grid.shape[0], held_t.shape[0]
+    d_v, d_w = disturbances
+    rec, mon = recorder, monitor
+    trig = np.array([thrust_trigger.kind, thrust_trigger.a_rel, thrust_trigger.a_abs,
+                     surface_trigger.kind, surface_trigger.a_rel, surface_trigger.a_abs], dtype=float)
+    ctrl = controller.kernel_data(grid)
+    bands = np.concatenate([state_bands.lo, state_bands.hi], axis=2)     # (K, N, 8)
+    tail = (trig, bool(stop_on_band_exit), ctrl, bands, mon._f, mon._i, rec.t, rec._f, rec._b)
+    shape = (n, len(OBS_NAMES))
+    for k in range(n_steps):
+        if obs.shape != shape or obs.dtype != np.float64:
+            obs = np.asarray(obs, dtype=np.float64)
+            if obs.shape != shape:
+                raise ValueError(f"the plant returned an observation of shape {obs.shape}, expected {shape}")
+        code, i, j = step_core(k, grid[k], obs, held_t, held_d, *tail)
+        rec.n = k + 1
+        if code:
+            t = grid[k]
+            mon.steps = k if code == STOP_OBS else k + 1
+            if code == STOP_OBS:
+                msg, uav, var, val = _obs_stop(i, j, obs, k, t)
+            elif code == STOP_BAND:
+                msg, uav, var, val = _band_stop(i, j, obs, state_bands, k, t)
+            elif code == STOP_DOMAIN:
+                msg, uav, var, val = _domain_stop(i, j, controller.signals, k, t)
+            else:
+                msg, uav, var, val = _command_stop(i, j, rec.thrust_cmd[k], rec.surf_cmd[k], k, t)
+            raise _stop(msg, uav, var, t, val, k, RunResult(k + 1, obs, mon, rec, msg))
+        if on_step is not None:
+            on_step(k, grid[k], obs, held_t, held_d, rec.fired_thrust[k], rec.fired_surf[k])
+        obs = plant.step(held_t, held_d, d_v[k], d_w[k])
+    mon.steps = n_steps
+    return RunResult(n_steps, obs, mon, rec, None)
+
+
+# Codes of step_core: the step went through, or the reason it stopped.
+STEP_OK, STOP_OBS, STOP_BAND, STOP_DOMAIN, STOP_COMMAND = 0, 1, 2, 3, 4
+_BAND_COLS = np.array(BAND_OBS_COLUMNS, dtype=np.int64)
+
+
+@kernel
+def step_core(k, t, obs, held_t, held_d, trig, stop_on_band_exit, ctrl, bands, mon_f, mon_i,
+              rec_t, rec_f, rec_b):
+    """Steps 1-6 of the loop for grid step k, compiled: measure, band monitor, the law
+    (:func:`ptetc_fdm.control.ptetc.kernel_step` on the controller's ``kernel_data()``),
+    trigger, hold, and row k of the recorder, exactly as the Python loop records it.
+    bands (K, N, 8) are the state bands lo | hi; mon_f, mon_i the BandMonitor's buffers,
+    rec_t, rec_f, rec_b the ArrayRecorder's. Returns (code, i, j): STEP_OK, or the stop
+    and the first UAV i and variable j at fault (j = -1: the thrust command)."""
+    n = obs.shape[0]
+    n_obs = obs.shape[1]
+    c_tc, c_sc, c_th, c_sh = n_obs, n_obs + 1, n_obs + 4, n_obs + 5
+    c_sig = n_obs + 8
+    n_sig = rec_f.shape[2] - 16 - n_obs
+    c_dm, c_sm = c_sig + n_sig, c_sig + n_sig + 4
+    rec_t[k] = t
+    for i in range(n):
+        for j in range(n_obs):
+            rec_f[k, i, j] = obs[i, j]
+        rec_f[k, i, c_th] = held_t[i]
+        for j in range(3):
+            rec_f[k, i, c_sh + j] = held_d[i, j]
+        rec_b[k, i, 0] = False
+        rec_b[k, i, 1] = False
+    # 1. measure
+    for i in range(n):
+        for j in range(n_obs):
+            if not np.isfinite(obs[i, j]):
+                rec_f[k, :, c_tc:c_th] = np.nan      # commands
+                rec_f[k, :, c_sig:] = np.nan         # signals and both margins
+                return STOP_OBS, i, j
+    # 2. band monitor
+    for i in range(n):
+        for j in range(4):
+            x = obs[i, _BAND_COLS[j]]
+            m = np.minimum(x - bands[k, i, j], bands[k, i, 4 + j] - x)
+            mon_f[i, j, 1] = m
+            rec_f[k, i, c_sm + j] = m
+            if not m > 0.0:
+                mon_i[i, j, 0] += 1
+            if m < mon_f[i, j, 0]:
+                mon_f[i, j, 0] = m
+                mon_i[i, j, 1] = k
+    if stop_on_band_exit:
+        for i in range(n):
+            for j in range(4):
+                if mon_f[i, j, 1] <= 0.0:
+                    rec_f[k, :, c_tc:c_th] = np.nan
+                    rec_f[k, :, c_sig:c_sm] = np.nan
+                    return STOP_BAND, i, j
+    # 3. control
+    thrust, delta, signals, margins = kernel_step(k, obs, held_t, held_d, *ctrl)
+    for i in range(n):
+        rec_f[k, i, c_tc] = thrust[i]
+        for j in range(3):
+            rec_f[k, i, c_sc + j] = delta[i, j]
+        for j in range(n_sig):
+            rec_f[k, i, c_sig + j] = signals[i, j]
+        for j in range(4):
+            rec_f[k, i, c_dm + j] = margins[i, j]
+    for i in range(n):
+        for j in range(4):
+            if not margins[i, j] > 0.0:
+                return STOP_DOMAIN, i, j
+    for i in range(n):
+        if not np.isfinite(thrust[i]):
+            return STOP_COMMAND, i, -1
+    for i in range(n):
+        for j in range(3):
+            if not np.isfinite(delta[i, j]):
+                return STOP_COMMAND, i, j
+    # 4-5. trigger and hold
+    first = k == 0
+    f_t = fires(TriggerSpec(int(trig[0]), trig[1], trig[2]), thrust, held_t, first)
+    f_d = fires(TriggerSpec(int(trig[3]), trig[4], trig[5]), delta, held_d, first)
+    hold(f_t, thrust, held_t)
+    hold(f_d, delta, held_d)
+    # 6. record
+    for i in range(n):
+        rec_f[k, i, c_th] = held_t[i]
+        for j in range(3):
+            rec_f[k, i, c_sh + j] = held_d[i, j]
+        rec_b[k, i, 0] = f_t[i]
+        rec_b[k, i, 1] = f_d[i]
+    return STEP_OK, 0, 0
 
 
 def _band_message(i, j, obs, bands: StateBands, k, t):

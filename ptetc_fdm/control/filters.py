@@ -15,18 +15,23 @@ from __future__ import annotations
 
 import numpy as np
 
+from ptetc_fdm.jit import kernel
 
+
+@kernel
 def sig(x, a):
-    """sig^a(x) = sign(x) |x|^a, elementwise."""
+    """sig^a(x) = sign(x) |x|^a, elementwise (a number or an array)."""
     return np.sign(x) * np.abs(x) ** a
 
 
+@kernel
 def filter_rate(xi, w_d, mu, tf):
     """Eq. (66): w_d_dot for virtual control xi and filter state w_d (same shape)."""
     err = xi - w_d
     return (np.pi / (mu * tf)) * (sig(err, 1.0 - mu) + sig(err, 1.0 + mu))
 
 
+@kernel
 def filter_step(xi, w_d, mu, tf, dt):
     """One explicit-Euler step of eq. (66): returns (new w_d, w_d_dot used)."""
     rate = filter_rate(xi, w_d, mu, tf)

@@ -16,6 +16,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ptetc_fdm.jit import kernel
+
 
 class RBFNet(NamedTuple):
     """Centres (M, n_in) and per-input widths (n_in,), in the inputs' units."""
@@ -36,20 +38,119 @@ def grid_net(axes, widths) -> RBFNet:
     return RBFNet(centres, widths)
 
 
+@kernel
+def _d2(z, i, centres, k, widths):
+    """sum_d ((z_id - c_kd) / w_d)^2: the squared scaled distance of input i to centre k."""
+    d2 = 0.0
+    for d in range(centres.shape[1]):
+        diff = (z[i, d] - centres[k, d]) / widths[d]
+        d2 += diff * diff
+    return d2
+
+
+@kernel
 def basis(z, centres, widths):
     """h(Z) for inputs z (N, n_in): returns (N, M)."""
     n, m = z.shape[0], centres.shape[0]
-    d2 = np.zeros((n, m))
-    for k in range(centres.shape[1]):
-        diff = (z[:, k:k + 1] - centres[:, k]) / widths[k]
-        d2 += diff * diff
-    return np.exp(-0.5 * d2)
+    h = np.empty((n, m))
+    for i in range(n):
+        for k in range(m):
+            h[i, k] = np.exp(-0.5 * _d2(z, i, centres, k, widths))
+    return h
 
 
+@kernel
+def energy_row(z, i, centres, widths):
+    """h(Z_i)^T h(Z_i) for row i of the inputs z."""
+    acc = 0.0
+    for k in range(centres.shape[0]):
+        h = np.exp(-0.5 * _d2(z, i, centres, k, widths))
+        acc += h * h
+    return acc
+
+
+@kernel
 def energy(z, centres, widths):
     """h(Z)^T h(Z) for inputs z (N, n_in): returns (N,), between 0 and M."""
-    h = basis(z, centres, widths)
-    return np.sum(h * h, axis=1)
+    out = np.empty(z.shape[0])
+    for i in range(z.shape[0]):
+        out[i] = energy_row(z, i, centres, widths)
+    return out
+
+
+def grid_axes(centres):
+    """If the centres are the full grid of some axes in :func:`grid_net`'s order, those axes
+    as (axes (n_in, A) padded with NaN, counts (n_in,) int); else (empty (n_in, 0), zeros)."""
+    centres = np.asarray(centres, dtype=float)
+    n_in = centres.shape[1]
+    counts = np.array([np.unique(centres[:, d]).size for d in range(n_in)], dtype=np.int64)
+    none = (np.empty((n_in, 0)), np.zeros(n_in, dtype=np.int64))
+    if int(np.prod(counts)) != centres.shape[0]:
+        return none
+    axes = np.full((n_in, int(counts.max())), np.nan)
+    stride = centres.shape[0]
+    for d in range(n_in):
+        stride //= int(counts[d])
+        axes[d, :counts[d]] = centres[:stride * int(counts[d]):stride, d]
+    mesh = np.meshgrid(*[axes[d, :counts[d]] for d in range(n_in)], indexing="ij")
+    if not np.array_equal(np.column_stack([m.ravel() for m in mesh]), centres):
+        return none
+    return axes, counts
+
+
+@kernel
+def energy_grid_row(z, i, axes, counts, widths):
+    """:func:`energy_row` for a grid network (:func:`grid_axes`), factorised: with
+    h_k^2 = exp(-d2_k) = prod_d exp(-((z_d - c_kd)/w_d)^2) and the centres a full grid,
+
+        h^T h = prod_d sum_a exp(-((z_d - axes[d, a]) / w_d)^2)
+
+    (4 + 3 + 3 exponentials instead of 36 for the speed network); equal to
+    :func:`energy_row` to round-off."""
+    prod = 1.0
+    for d in range(axes.shape[0]):
+        acc = 0.0
+        for a in range(counts[d]):
+            diff = (z[i, d] - axes[d, a]) / widths[d]
+            acc += np.exp(-(diff * diff))
+        prod *= acc
+    return prod
+
+
+@kernel
+def energy_grid(z, axes, counts, widths):
+    """:func:`energy` for a grid network, factorised (:func:`energy_grid_row`)."""
+    out = np.empty(z.shape[0])
+    for i in range(z.shape[0]):
+        out[i] = energy_grid_row(z, i, axes, counts, widths)
+    return out
+
+
+@kernel
+def net_energy_row(z, i, net):
+    """h^T h of row i for the network ``net`` = (centres, widths, axes, counts)
+    (:func:`net_arrays`): factorised for a grid, the plain sum otherwise."""
+    centres, widths, axes, counts = net
+    if axes.shape[1] > 0:
+        return energy_grid_row(z, i, axes, counts, widths)
+    return energy_row(z, i, centres, widths)
+
+
+@kernel
+def net_energy(z, net):
+    """:func:`net_energy_row` for every row of z (N, n_in): (N,)."""
+    out = np.empty(z.shape[0])
+    for i in range(z.shape[0]):
+        out[i] = net_energy_row(z, i, net)
+    return out
+
+
+def net_arrays(net: RBFNet):
+    """(centres, widths, axes, counts) of a network, for :func:`net_energy`."""
+    centres = np.ascontiguousarray(net.centres, dtype=np.float64)
+    widths = np.ascontiguousarray(net.widths, dtype=np.float64)
+    axes, counts = grid_axes(centres)
+    return centres, widths, np.ascontiguousarray(axes), counts
 
 
 def default_speed_net() -> RBFNet:

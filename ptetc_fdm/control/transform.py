@@ -13,15 +13,18 @@ Phi_dot = p x_dot + q with                                           (12)
     q = -x [m1_dot m2 + m1 m2_dot + (m2_dot - m1_dot) x] / ((m1 + x)^2 (m2 - x)^2)
 
 (the minus sign of q was lost in the extracted text; differentiating (11)
-restores it). Everything is elementwise on arrays of any common shape and in
-the numpy subset numba compiles.
+restores it). Everything is elementwise on numbers or arrays of any common shape,
+compiled with numba (:func:`ptetc_fdm.jit.kernel`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from ptetc_fdm.jit import kernel
 
+
+@kernel
 def transition(x, m1, m2, m1_dot, m2_dot):
     """Eq. (11)-(12): Phi(x), p = dPhi/dx and q = dPhi/dt at fixed x.
 
@@ -49,11 +52,13 @@ def transition(x, m1, m2, m1_dot, m2_dot):
     return phi, p, q
 
 
+@kernel
 def band_margin(x, m1, m2):
     """Signed distance to the nearer band edge, min(x + m1, m2 - x): > 0 inside."""
     return np.minimum(x + m1, m2 - x)
 
 
+@kernel
 def in_band(x, m1, m2):
     """True where -m1 < x < m2 (the domain of eq. 11)."""
     return (x > -m1) & (x < m2)

@@ -13,7 +13,7 @@ thrust, a scalar per UAV, or the surface vector, three per UAV):
     for surfaces the whole vector is sent when any channel fires.
 
 The first step (no value held yet) always sends. A rule is a
-:class:`TriggerSpec` (kind code and two thresholds: a NamedTuple of floats,
+:class:`TriggerSpec` (kind code and two thresholds: a NamedTuple of numbers,
 so compiled kernels accept it); :func:`fires` evaluates it, :func:`hold`
 updates the held values. Thresholds are SI: N for thrust, rad for surfaces
 (the paper's a4 = 1 is read as 1 degree).
@@ -24,6 +24,8 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
+
+from ptetc_fdm.jit import kernel
 
 PERIODIC = 0
 FIXED = 1
@@ -89,8 +91,10 @@ def make_trigger(kind: str, a_rel: float = 0.0, a_abs: float = 0.0) -> TriggerSp
     raise ValueError(f"unknown trigger {kind!r}; expected one of {sorted(KINDS)}")
 
 
+@kernel
 def channel_fires(kind, a_rel, a_abs, u, held):
-    """Elementwise rule on arrays of equal shape: True where a new value must be sent.
+    """Elementwise rule on numbers or arrays of equal shape: True where a new value must
+    be sent.
 
     Equality fires (eq. 31: the infimum of the times where the gap reaches
     the threshold).
@@ -103,23 +107,29 @@ def channel_fires(kind, a_rel, a_abs, u, held):
     return gap >= a_rel * np.abs(held) + a_abs
 
 
+@kernel
 def fires(spec: TriggerSpec, u, held, first: bool):
     """Which UAVs send: u, held are (N,) (thrust) or (N, m) (surfaces; any channel fires all).
 
     Returns a boolean array (N,). ``first`` (nothing held yet) sends for all.
     """
-    hit = channel_fires(spec.kind, spec.a_rel, spec.a_abs, u, held)
-    if hit.ndim == 2:
-        out = hit[:, 0].copy()
-        for j in range(1, hit.shape[1]):
-            out |= hit[:, j]
+    n = u.shape[0]
+    out = np.empty(n, dtype=np.bool_)
+    if u.ndim == 2:
+        for i in range(n):
+            hit = False
+            for j in range(u.shape[1]):
+                hit = hit | channel_fires(spec.kind, spec.a_rel, spec.a_abs, u[i, j], held[i, j])
+            out[i] = hit
     else:
-        out = hit.copy()
+        for i in range(n):
+            out[i] = channel_fires(spec.kind, spec.a_rel, spec.a_abs, u[i], held[i])
     if first:
         out[:] = True
     return out
 
 
+@kernel
 def hold(fired, u, held):
     """Zero-order hold: copy u into held (in place) where fired; returns held."""
     if held.ndim == 2:

@@ -6,7 +6,7 @@ import numpy as np
 
 from ptetc_fdm.aircraft import AircraftParams
 from ptetc_fdm.jit import kernel
-from ptetc_fdm.model import inertia, state_derivative
+from ptetc_fdm.model import _air, inertia, params_array, params_from_array, state_derivative
 from ptetc_fdm.plants.base import Plant, observe
 
 
@@ -20,6 +20,31 @@ def rk4_step(p: AircraftParams, j_inv, x, dt, thrust, surfaces, d_v, d_w):
     return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
 
 
+@kernel
+def observe_state(x):
+    """(N, 12) state -> (N, 15) observation, as :func:`ptetc_fdm.plants.base.observe`."""
+    n = x.shape[0]
+    obs = np.empty((n, 15))
+    for i in range(n):
+        for j in range(12):
+            obs[i, j] = x[i, j]
+        obs[i, 12], obs[i, 13], obs[i, 14] = _air(x[i, 3], x[i, 4], x[i, 5])
+    return obs
+
+
+@kernel
+def advance(p_arr, j_inv, x, dt, thrust, surfaces, d_v, d_w):
+    """rk4_step and the observation of the new state in one compiled call; the
+    parameters come as :func:`ptetc_fdm.model.params_array` (a NamedTuple argument
+    costs microseconds per call to type-check)."""
+    x_new = rk4_step(params_from_array(p_arr), j_inv, x, dt, thrust, surfaces, d_v, d_w)
+    return x_new, observe_state(x_new)
+
+
+def _f64(a):
+    return a if isinstance(a, np.ndarray) and a.dtype == np.float64 else np.asarray(a, dtype=np.float64)
+
+
 class AnalyticPlant(Plant):
     """N UAVs of eq. (1) integrated together with RK4."""
 
@@ -28,8 +53,9 @@ class AnalyticPlant(Plant):
     def __init__(self, params: AircraftParams, n_uav: int, dt: float):
         self.params = params
         self.n_uav = n_uav
-        self.dt = dt
+        self.dt = float(dt)
         self.j_inv = np.linalg.inv(inertia(params))
+        self._p = params_array(params)
         self.x = np.zeros((n_uav, 12))
 
     def reset(self, x0, thrust, surfaces):
@@ -37,5 +63,6 @@ class AnalyticPlant(Plant):
         return observe(self.x)
 
     def step(self, thrust, surfaces, d_v, d_w):
-        self.x = rk4_step(self.params, self.j_inv, self.x, self.dt, thrust, surfaces, d_v, d_w)
-        return observe(self.x)
+        self.x, obs = advance(self._p, self.j_inv, self.x, self.dt, _f64(thrust), _f64(surfaces),
+                              _f64(d_v), _f64(d_w))
+        return obs

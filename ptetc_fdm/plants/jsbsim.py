@@ -61,6 +61,7 @@ import numpy as np
 
 from ptetc_fdm.aircraft import DEFAULT_AIRCRAFT, PROJECT_ROOT, AircraftParams
 from ptetc_fdm.errors import ConfigError
+from ptetc_fdm.jit import kernel
 from ptetc_fdm.jsbsim_xml import (
     DV,
     DW,
@@ -261,8 +262,10 @@ class JSBSimPlant(Plant):
         self._scale_flat = np.tile(_SCALE, self.n_uav)
         self._offset_flat = np.zeros(15 * self.n_uav)      # x0 - start position, per UAV
         # Unwrapped phi and psi: flat indices and last values (phi_0, psi_0, phi_1, ...).
-        self._angle_idx = [15 * i + c for i in range(self.n_uav) for c in (6, 8)]
-        self._angles = [0.0] * (2 * self.n_uav)
+        self._angle_idx = np.array([15 * i + c for i in range(self.n_uav) for c in (6, 8)],
+                                   dtype=np.int64)
+        self._angles = np.zeros(2 * self.n_uav)
+        self._pre = range(substeps - 1)
 
     # -- environment ----------------------------------------------------------------
     def planet_xml(self, ref_altitude_m: float = 100.0) -> str:
@@ -348,49 +351,76 @@ class JSBSimPlant(Plant):
         flat = []
         extend = flat.extend
         last_pre = self.substeps - 1
+        pre = self._pre
         seq = self._restart_seq
         n_seq = len(seq)
         restart, last_u = self._restart_at, self._last_u
-        for i, (run, s, gets, (set_rot, set_trans), t, (a, e, r), (vx, vy, vz), (wx, wy, wz)) in enumerate(zip(
-                self._run, self._set, self._get, self._rate_set,
-                thrust.tolist(), surfaces.tolist(), d_v.tolist(), d_w.tolist())):
+        runs, sets, gets = self._run, self._set, self._get
+        tl, sl, vl, wl = thrust.tolist(), surfaces.tolist(), d_v.tolist(), d_w.tolist()
+        for i in range(self.n_uav):
+            run, s = runs[i], sets[i]
+            t = tl[i]
+            a, e, r = sl[i]
             k = restart[i]
-            for j in range(last_pre + 1):
-                if k < n_seq:
-                    set_rot(seq[k][0]); set_trans(seq[k][1])
-                    k += 1
-                if j == last_pre:
-                    s[0](t); s[1](a); s[2](e); s[3](r)
-                    s[4](vx); s[5](vy); s[6](vz)
-                    s[7](wx); s[8](wy); s[9](wz)
+            if k >= n_seq:          # no restart under way: the plain substeps
+                for _ in pre:
+                    run()
+                s[0](t); s[1](a); s[2](e); s[3](r)
+                vx, vy, vz = vl[i]
+                s[4](vx); s[5](vy); s[6](vz)
+                wx, wy, wz = wl[i]
+                s[7](wx); s[8](wy); s[9](wz)
                 run()
+            else:
+                set_rot, set_trans = self._rate_set[i]
+                for j in range(last_pre + 1):
+                    if k < n_seq:
+                        set_rot(seq[k][0]); set_trans(seq[k][1])
+                        k += 1
+                    if j == last_pre:
+                        s[0](t); s[1](a); s[2](e); s[3](r)
+                        vx, vy, vz = vl[i]
+                        s[4](vx); s[5](vy); s[6](vz)
+                        wx, wy, wz = wl[i]
+                        s[7](wx); s[8](wy); s[9](wz)
+                    run()
             u = (t, a, e, r)
             if u != last_u[i]:      # the new input first acts in the next frame
                 last_u[i] = u
                 k = 0
             restart[i] = k
-            extend([g() for g in gets])
+            extend([g() for g in gets[i]])
         return self._observe(flat)
 
     def _observe(self, flat: list) -> np.ndarray:
         """Raw JSBSim values (N*15, JSBSim units) -> (N, 15) SI observation."""
-        last = self._angles
-        for k, j in enumerate(self._angle_idx):      # unwrap phi and psi
-            v = flat[j]
-            d = v - last[k]
-            if d > math.pi or d < -math.pi:
-                v -= _TWO_PI * round(d / _TWO_PI)
-                flat[j] = v
-            last[k] = v
-        obs = np.array(flat)
-        obs *= self._scale_flat
-        obs += self._offset_flat
-        return obs.reshape(self.n_uav, 15)
+        return _si_observation(np.array(flat), self._scale_flat, self._offset_flat,
+                               self._angle_idx, self._angles)
 
     def close(self) -> None:
         self._set, self._get, self._run, self._nodes = [], [], [], []
         self._rate_set = []
         self.fdms = []
+
+
+@kernel
+def _si_observation(raw, scale, offset, angle_idx, last):
+    """(N*15,) JSBSim values -> (N, 15) SI: phi and psi unwrapped against ``last`` (updated
+    in place; JSBSim reports psi in [0, 2 pi)), then raw * scale + offset."""
+    for m in range(angle_idx.shape[0]):
+        j = angle_idx[m]
+        v = raw[j]
+        d = v - last[m]
+        if d > math.pi or d < -math.pi:
+            v -= _TWO_PI * np.rint(d / _TWO_PI)
+            raw[j] = v
+        last[m] = v
+    n = raw.shape[0] // 15
+    obs = np.empty((n, 15))
+    for i in range(n):
+        for c in range(15):
+            obs[i, c] = raw[15 * i + c] * scale[15 * i + c] + offset[15 * i + c]
+    return obs
 
 
 def _body(xml_text: str) -> str:

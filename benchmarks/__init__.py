@@ -1,0 +1,1 @@
+"""Performance benchmarks (issue 5): `make bench` runs bench.py."""

@@ -1,0 +1,245 @@
+"""The performance targets of issue 5, measured side by side in one process.
+
+    python benchmarks/bench.py [--repeat R] [--quick] [--no-startup]     (make bench)
+
+F is the floor of the JSBSim plant: the scenario's own FDMs (matched environment:
+4 substeps per step) stepped for all its steps by a bare loop that writes the 10
+input properties (thrust, surfaces, d_v, d_w) and reads the 15 state properties of
+every UAV at every step, and does nothing else. The inputs it writes are those the
+closed-loop JSBSim run held (replayed from its log), so F flies the same trajectory.
+
+"Run" is everything that grows with the run: run_closed_loop (plant reset, law,
+triggers, monitor, recording, plant steps) plus writing log.csv and events.csv.
+Start-up (imports, scenario, runner.build, the JSBSim model load, the compiled
+kernels loaded from numba's cache) is measured in a fresh process.
+
+Every timing is the minimum over --repeat interleaved repetitions (the machine may
+be shared); ratios are formed from those minima. Exit status 1 when a target is
+missed, 2 when a run stops early.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+import numpy as np  # noqa: E402
+
+from benchmarks.scenarios import PAPER, paper, ring_team  # noqa: E402
+from ptetc_fdm import runner  # noqa: E402
+from ptetc_fdm.plants import make_plant  # noqa: E402
+from ptetc_fdm.record import write_table_csv  # noqa: E402
+from ptetc_fdm.simulate import ArrayRecorder, run_closed_loop  # noqa: E402
+
+TARGETS = {
+    "jsbsim_run / F": 1.5,
+    "analytic_run / F": 1.0,
+    "per-UAV-step cost N=100 / N=3": 0.3,
+    "logging / JSBSim run": 0.10,
+    "start-up (s)": 3.0,
+}
+
+
+def _fly(setup, plant):
+    scen = setup.scenario
+    rec = ArrayRecorder(setup.grid.shape[0], scen.n_uav)
+    res = run_closed_loop(plant, setup.controller, setup.thrust_trigger, setup.surface_trigger,
+                          setup.grid, scen.initial_states(), setup.disturbances, setup.bands,
+                          recorder=rec, stop_on_band_exit=scen.stop_on_band_exit)
+    return res, rec
+
+
+def timed_run(setup, plant, out: Path):
+    """(closed loop s, logging s, recorder): the run and then its two CSV files."""
+    t0 = time.perf_counter()
+    res, rec = _fly(setup, plant)
+    t1 = time.perf_counter()
+    header, table = runner.log_table(setup, rec, setup.scenario.log_every)
+    write_table_csv(out / "log.csv", header, table, int_columns=(1,))
+    runner.write_events(out / "events.csv", rec)
+    t2 = time.perf_counter()
+    if res.stopped:
+        raise SystemExit(f"bench: the run stopped early: {res.stopped}")
+    return t1 - t0, t2 - t1, rec
+
+
+def floor_f(plant, rec, x0, dist) -> float:
+    """F: the bare FDM loop over the same steps with the run's held inputs."""
+    n_steps, n = rec.n, plant.n_uav
+    plant.reset(x0, rec.thrust_held[0], rec.surf_held[0])
+    u = np.concatenate([rec.thrust_held[:n_steps, :, None], rec.surf_held[:n_steps],
+                        dist[0][:n_steps], dist[1][:n_steps]], axis=2).tolist()
+    runs, sets, gets = plant._run, plant._set, plant._get
+    pre = range(plant.substeps - 1)
+    t0 = time.perf_counter()
+    for k in range(n_steps):
+        row = []
+        uk = u[k]
+        for i in range(n):
+            run, s, v = runs[i], sets[i], uk[i]
+            for _ in pre:
+                run()
+            s[0](v[0]); s[1](v[1]); s[2](v[2]); s[3](v[3]); s[4](v[4])
+            s[5](v[5]); s[6](v[6]); s[7](v[7]); s[8](v[8]); s[9](v[9])
+            run()
+            row.extend([g() for g in gets[i]])
+    return time.perf_counter() - t0
+
+
+def plant_steps(plant, rec, x0, dist) -> float:
+    """The same replay through JSBSimPlant.step (the wrapper's cost over F)."""
+    n_steps = rec.n
+    th, sh = np.ascontiguousarray(rec.thrust_held[:n_steps]), np.ascontiguousarray(rec.surf_held[:n_steps])
+    plant.reset(x0, th[0], sh[0])
+    t0 = time.perf_counter()
+    for k in range(n_steps):
+        plant.step(th[k], sh[k], dist[0][k], dist[1][k])
+    return time.perf_counter() - t0
+
+
+def scaling(sizes, duration_s, repeat):
+    """Closed loop on the analytic plant (in-memory recording, no CSV): s per UAV-step."""
+    out = {}
+    for n in sizes:
+        setup = runner.build(ring_team(n, duration_s), plant="analytic")
+        best = np.inf
+        for _ in range(repeat):
+            plant = make_plant("analytic", setup.params, n, setup.scenario.dt_s)
+            t0 = time.perf_counter()
+            res, _ = _fly(setup, plant)
+            best = min(best, time.perf_counter() - t0)
+            if res.stopped:
+                raise SystemExit(f"bench: ring of {n} stopped: {res.stopped}")
+        out[n] = best / (setup.grid.shape[0] * n)
+    return out
+
+
+_STARTUP = r"""
+import time, sys
+t0 = time.perf_counter()
+sys.path.insert(0, {root!r})
+from pathlib import Path
+from ptetc_fdm import runner, scenario
+from ptetc_fdm.plants import make_plant
+from ptetc_fdm.record import write_table_csv
+from ptetc_fdm.simulate import ArrayRecorder, run_closed_loop
+scen = scenario.load({paper!r})
+setup = runner.build(scen, plant={plant!r})
+plant = make_plant(setup.plant_kind, setup.params, scen.n_uav, scen.dt_s, setup.environment, scen.aircraft)
+rec = ArrayRecorder(setup.grid.shape[0], scen.n_uav)
+run_closed_loop(plant, setup.controller, setup.thrust_trigger, setup.surface_trigger, setup.grid[:1],
+                scen.initial_states(), tuple(d[:1] for d in setup.disturbances), setup.bands, recorder=rec)
+header, table = runner.log_table(setup, rec, 1)
+write_table_csv(Path({out!r}) / "log.csv", header, table, int_columns=(1,))
+runner.write_events(Path({out!r}) / "events.csv", rec)
+print(time.perf_counter() - t0)
+"""
+
+
+def startup(plant: str, out: Path, repeat: int) -> tuple[float, float]:
+    """(wall s of a fresh process up to a built, ready and flown-one-step run, in-process s)."""
+    code = _STARTUP.format(root=str(ROOT), paper=str(PAPER), plant=plant, out=str(out))
+    best = (np.inf, np.inf)
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+        wall = time.perf_counter() - t0
+        best = min(best, (wall, float(r.stdout.split()[-1])))
+    return best
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--repeat", type=int, default=3, help="repetitions (the minimum counts)")
+    ap.add_argument("--quick", action="store_true", help="a 10 s paper scenario (F scales with it)")
+    ap.add_argument("--no-startup", action="store_true", help="skip the fresh-process start-up")
+    args = ap.parse_args(argv)
+    duration = 10.0 if args.quick else None
+    scen = paper(duration)
+    jsb = runner.build(scen, plant="jsbsim")
+    ana = runner.build(scen, plant="analytic")
+    x0 = scen.initial_states()
+    n_steps = jsb.grid.shape[0]
+    tmp = Path(tempfile.mkdtemp(prefix="ptetc_bench_"))
+    for d in ("jsbsim", "analytic", "startup"):
+        (tmp / d).mkdir()
+
+    # warm-up: compiled kernels loaded (or compiled, once) before anything is timed
+    for kind in ("jsbsim", "analytic"):
+        short = runner.build(paper(0.05), plant=kind)
+        timed_run(short, make_plant(kind, short.params, 3, scen.dt_s, short.environment), tmp / kind)
+
+    t = {k: np.inf for k in ("F", "plant.step", "jsb loop", "jsb log", "ana loop", "ana log")}
+    for r in range(args.repeat):
+        plant = make_plant("jsbsim", jsb.params, 3, scen.dt_s, jsb.environment, scen.aircraft)
+        loop, log, rec = timed_run(jsb, plant, tmp / "jsbsim")
+        t["jsb loop"], t["jsb log"] = min(t["jsb loop"], loop), min(t["jsb log"], log)
+        t["F"] = min(t["F"], floor_f(plant, rec, x0, jsb.disturbances))
+        t["plant.step"] = min(t["plant.step"], plant_steps(plant, rec, x0, jsb.disturbances))
+        plant.close()
+        loop, log, _ = timed_run(ana, make_plant("analytic", ana.params, 3, scen.dt_s), tmp / "analytic")
+        t["ana loop"], t["ana log"] = min(t["ana loop"], loop), min(t["ana log"], log)
+        print(f"  repeat {r + 1}: F {t['F']:.2f} s, JSBSim run {t['jsb loop'] + t['jsb log']:.2f} s, "
+              f"analytic run {t['ana loop'] + t['ana log']:.2f} s", flush=True)
+    scal = scaling((3, 10, 30, 100), 1.0 if args.quick else 2.0, args.repeat)
+    st = (np.nan, np.nan) if args.no_startup else startup("jsbsim", tmp / "startup", args.repeat)
+
+    F = t["F"]
+    jsb_run = t["jsb loop"] + t["jsb log"]
+    ana_run = t["ana loop"] + t["ana log"]
+    got = {
+        "jsbsim_run / F": jsb_run / F,
+        "analytic_run / F": ana_run / F,
+        "per-UAV-step cost N=100 / N=3": scal[100] / scal[3],
+        "logging / JSBSim run": t["jsb log"] / t["jsb loop"],
+        "start-up (s)": st[0],
+    }
+    us = 1e6 / n_steps
+    size = (tmp / "jsbsim" / "log.csv").stat().st_size / 1e6
+    print()
+    print(f"machine: {os.cpu_count()} cores, Python {sys.version.split()[0]}, numpy {np.__version__}")
+    print(f"paper scenario: 3 UAVs, {scen.duration_s:g} s, dt {scen.dt_s * 1e3:g} ms ({n_steps} steps), "
+          f"trigger {jsb.thrust_trigger.name}, log_every {scen.log_every} (log.csv {size:.0f} MB); "
+          f"best of {args.repeat}")
+    print()
+    print(f"  F (bare FDM loop, 4 substeps, property I/O)  {F:7.2f} s  {F * us:7.1f} us/step")
+    print(f"    JSBSimPlant.step on the same inputs        {t['plant.step']:7.2f} s  {t['plant.step'] * us:7.1f} us/step")
+    print(f"  JSBSim run: closed loop                      {t['jsb loop']:7.2f} s  {t['jsb loop'] * us:7.1f} us/step")
+    print(f"              writing log.csv, events.csv      {t['jsb log']:7.2f} s")
+    print(f"              total                            {jsb_run:7.2f} s  = {got['jsbsim_run / F']:.2f} F")
+    print(f"  analytic run: closed loop                    {t['ana loop']:7.2f} s  {t['ana loop'] * us:7.1f} us/step")
+    print(f"                writing log.csv, events.csv    {t['ana log']:7.2f} s  "
+          f"(+{t['ana log'] / t['ana loop']:.0%} of its loop)")
+    print(f"                total                          {ana_run:7.2f} s  = {got['analytic_run / F']:.2f} F")
+    print("  scaling, analytic plant, ring topology, closed loop (no CSV):")
+    for n, c in scal.items():
+        print(f"    N = {n:3d}: {c * 1e6:6.2f} us per UAV-step  ({c * n * 1e6:7.1f} us per step)")
+    if not args.no_startup:
+        print(f"  start-up, fresh process (imports, scenario, build, JSBSim load, cached kernels, 1 step): "
+              f"{st[0]:.2f} s wall ({st[1]:.2f} s inside Python)")
+    print()
+    failed = []
+    for name, limit in TARGETS.items():
+        value = got[name]
+        if np.isnan(value):
+            print(f"  {name:32s}  skipped")
+            continue
+        ok = value <= limit
+        failed += [] if ok else [name]
+        print(f"  {name:32s} {value:7.3f}  target <= {limit:<5g} {'met' if ok else 'MISSED'}")
+    print()
+    print("all targets met" if not failed else f"targets missed: {', '.join(failed)}")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
