@@ -88,13 +88,19 @@ def _install_locator() -> None:
 _install_locator()
 
 
-def kernel(func):
+def kernel(func=None, *, inline: bool = False):
     """Compile ``func`` in nopython mode, cached across processes.
 
     ``error_model="numpy"``: a float division by zero gives inf or nan, as the
-    same expression on numpy arrays does, instead of raising.
+    same expression on numpy arrays does, instead of raising. ``inline=True``
+    (``@kernel(inline=True)``): compiled kernels calling it get its body inlined
+    (numba's inline="always"), for small per-UAV helpers that take arrays: a call
+    that passes arrays costs ~50-100 ns of reference counting otherwise.
     """
-    return numba.njit(cache=True, nogil=True, error_model="numpy")(func)
+    def compile(f):
+        return numba.njit(cache=True, nogil=True, error_model="numpy",
+                          inline="always" if inline else "never")(f)
+    return compile if func is None else compile(func)
 
 
 def is_compiled(func) -> bool:

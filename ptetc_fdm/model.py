@@ -64,8 +64,12 @@ def _r1(phi, theta, psi):
 @kernel
 def _r2(phi, theta):
     """R2 of eq. (3) for one UAV, row by row."""
-    cf, sf = np.cos(phi), np.sin(phi)
-    ct, st = np.cos(theta), np.sin(theta)
+    return _r2_cs(np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta))
+
+
+@kernel
+def _r2_cs(cf, sf, ct, st):
+    """R2 from the cosines and sines of roll and pitch."""
     return (1.0, 0.0, -st,
             0.0, cf, sf * ct,
             0.0, -sf, cf * ct)
@@ -74,11 +78,22 @@ def _r2(phi, theta):
 @kernel
 def _r2_inv(phi, theta):
     """R2^-1 for one UAV, row by row."""
-    cf, sf = np.cos(phi), np.sin(phi)
-    ct, tt = np.cos(theta), np.tan(theta)
+    return _r2_inv_cs(np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta))
+
+
+@kernel
+def _r2_inv_cs(cf, sf, ct, st):
+    """R2^-1 from the cosines and sines of roll and pitch (tan(theta) = st / ct)."""
+    tt = st / ct
     return (1.0, sf * tt, cf * tt,
             0.0, cf, -sf,
             0.0, sf / ct, cf / ct)
+
+
+@kernel
+def _gravity_body(cf, sf, ct, st, g):
+    """R1^T [0, 0, g]: gravity in body axes (the third row of R1 times g)."""
+    return -st * g, ct * sf * g, ct * cf * g
 
 
 @kernel
@@ -86,6 +101,22 @@ def _r3t(alpha, beta):
     """R3^T of eq. (6) for one UAV, row by row."""
     ca, sa = np.cos(alpha), np.sin(alpha)
     cb, sb = np.cos(beta), np.sin(beta)
+    return (ca * cb, -ca * sb, -sa,
+            sb, cb, 0.0,
+            sa * cb, -sa * sb, ca)
+
+
+@kernel
+def _r3t_from_velocity(u, v, w, speed, alpha, beta):
+    """R3^T of eq. (6) from the body velocity itself: cos(alpha) = u / sqrt(u^2 + w^2),
+    sin(alpha) = w / sqrt(u^2 + w^2), cos(beta) = sqrt(u^2 + w^2) / V, sin(beta) = v / V
+    (alpha = atan2(w, u), beta = asin(v / V): the same matrix as _r3t(alpha, beta) to
+    round-off, without four trigonometric calls). Falls back to _r3t when u = w = 0."""
+    q = np.sqrt(u * u + w * w)
+    if not q > 0.0:
+        return _r3t(alpha, beta)
+    ca, sa = u / q, w / q
+    cb, sb = q / speed, v / speed
     return (ca * cb, -ca * sb, -sa,
             sb, cb, 0.0,
             sa * cb, -sa * sb, ca)
@@ -142,9 +173,15 @@ def _moment_coefficients(p: AircraftParams, speed, alpha, beta, rp, rq, rr):
 @kernel
 def _aero_force(p: AircraftParams, speed, alpha, beta):
     """aero_force for one UAV."""
+    return _aero_force_r3t(p, speed, alpha, beta, _r3t(alpha, beta))
+
+
+@kernel
+def _aero_force_r3t(p: AircraftParams, speed, alpha, beta, r3t):
+    """aero_force for one UAV, given its R3^T (a 9-tuple)."""
     cd, cy, cl = aero_force_coefficients(p, alpha, beta)
     qs = dynamic_pressure(p, speed) * p.S
-    return _mv(_r3t(alpha, beta), -cd * qs, cy * qs, -cl * qs)
+    return _mv(r3t, -cd * qs, cy * qs, -cl * qs)
 
 
 @kernel
@@ -172,7 +209,7 @@ def _inertia(p: AircraftParams):
             -p.Jxz, 0.0, p.Jz)
 
 
-@kernel
+@kernel(inline=True)
 def _store3x3(out, i, m):
     """out[i] = m (a row-by-row tuple)."""
     for a in range(3):
@@ -365,7 +402,8 @@ def state_derivative(p: AircraftParams, j_inv: np.ndarray, x: np.ndarray, thrust
         r1 = _r1(phi, theta, psi)
         xdot[i, 0], xdot[i, 1], xdot[i, 2] = _mv(r1, u, v, w)
 
-        fx, fy, fz = _aero_force(p, speed, alpha, beta)
+        fx, fy, fz = _aero_force_r3t(p, speed, alpha, beta,
+                                     _r3t_from_velocity(u, v, w, speed, alpha, beta))
         fx += thrust[i]
         cx, cy, cz = _cross(rp, rq, rr, u, v, w)
         gx, gy, gz = _mtv(r1, 0.0, 0.0, p.g)

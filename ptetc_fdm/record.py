@@ -16,6 +16,9 @@ itself, so every byte is Python's.
 from __future__ import annotations
 
 import math
+import os
+from collections import deque
+from concurrent.futures import ThreadPoolExecutor
 from fractions import Fraction
 from pathlib import Path
 
@@ -99,8 +102,7 @@ _SPLIT = 134217729.0                  # 2^27 + 1 (Veltkamp)
 _ZERO, _DOT, _MINUS, _PLUS, _E = ord("0"), ord("."), ord("-"), ord("+"), ord("e")
 _COMMA, _NEWLINE = ord(","), ord("\n")
 _M32 = 0xFFFFFFFF
-#: Most bytes one value takes ('-1.234567891e-100'), separator excluded; the formatter
-#: also uses buf[start + 6:start + 16] as scratch.
+#: Most bytes one value takes ('-1.234567891e-100'), separator excluded.
 MAX_VALUE_BYTES = 17
 
 
@@ -135,7 +137,7 @@ else:
         return _fma(a, b, -p)
 
 
-@kernel
+@kernel(inline=True)
 def _ten_digits(a, bits):
     """a > 0 (``bits`` its IEEE bits) rounded to 10 significant digits: (D, X, ok) with
     a ~ D 10^(X - 9), 10^9 <= D < 10^10, half to even on the exact binary value. ok is
@@ -159,7 +161,7 @@ def _ten_digits(a, bits):
     return d, x, ok
 
 
-@kernel
+@kernel(inline=True)
 def _put5(buf, pos, n):
     """n < 100000 as five digits (multiplications only: n 2^32 / 10^4, then pairs)."""
     t = n * 429497
@@ -174,7 +176,7 @@ def _put5(buf, pos, n):
     buf[pos + 4] = _PAIRS[h + 1]
 
 
-@kernel
+@kernel(inline=True)
 def format_g10(x, bits, buf, pos):
     """Write '%.10g' % x at buf[pos:] (``bits``: x's IEEE bits as int64); returns the new
     position, or -1 where Python must format x (see the module docstring)."""
@@ -201,35 +203,36 @@ def format_g10(x, bits, buf, pos):
     d, e, ok = _ten_digits(x, bits)
     if not ok:
         return -1
-    s = pos + 6                                  # the ten digits, written out of the way
     hi = d // 100000
-    _put5(buf, s, hi)
-    _put5(buf, s + 5, d - 100000 * hi)
-    last = 9                                     # the last digit that is not zero
-    while buf[s + last] == _ZERO:
-        last -= 1
-    # Every copy below moves bytes left (to lower addresses), so it may overlap.
-    if -4 <= e < 10:
-        if e < 0:                                # 0.000ddd
-            dst = pos + 1 - e
-            for i in range(10):
-                buf[dst + i] = buf[s + i]
-            buf[pos] = _ZERO
-            buf[pos + 1] = _DOT
-            for i in range(pos + 2, dst):
-                buf[i] = _ZERO
-            return dst + last + 1
-        for i in range(10):                      # ddd.ddd, the '.' after digit e
-            buf[pos + i + (1 if i > e else 0)] = buf[s + i]
-        if last <= e:
+    lo = d - 100000 * hi
+    if -4 <= e < 0:                              # 0.000ddd
+        buf[pos] = _ZERO
+        buf[pos + 1] = _DOT
+        for i in range(-e - 1):
+            buf[pos + 2 + i] = _ZERO
+        q = pos + 1 - e
+        _put5(buf, q, hi)
+        _put5(buf, q + 5, lo)
+        q += 10
+        while buf[q - 1] == _ZERO:               # trailing zeros (never all ten)
+            q -= 1
+        return q
+    _put5(buf, pos + 1, hi)                      # the ten digits one byte to the right
+    _put5(buf, pos + 6, lo)
+    q = pos + 11
+    while buf[q - 1] == _ZERO:
+        q -= 1
+    if 0 <= e < 10:                              # ddd[.ddd]: move the integer part left
+        for i in range(e + 1):
+            buf[pos + i] = buf[pos + 1 + i]
+        if q <= pos + e + 2:                     # nothing after the point
             return pos + e + 1
         buf[pos + e + 1] = _DOT
-        return pos + last + 2
-    buf[pos] = buf[s]                            # d.ddde+XX
-    for i in range(1, 10):
-        buf[pos + 1 + i] = buf[s + i]
+        return q
+    buf[pos] = buf[pos + 1]                      # d[.ddd]e+XX
     buf[pos + 1] = _DOT
-    q = pos + last + 2 if last > 0 else pos + 1
+    if q <= pos + 2:
+        q = pos + 1
     buf[q] = _E
     buf[q + 1] = _MINUS if e < 0 else _PLUS
     q += 2
@@ -244,7 +247,7 @@ def format_g10(x, bits, buf, pos):
     return q + 2
 
 
-@kernel
+@kernel(inline=True)
 def format_int(x, buf, pos):
     """Write '%d' % x (x a float: truncated toward zero, as Python's int()); -1 for
     nan, inf or |x| >= 4.6e18, which Python must format (or refuse)."""
@@ -296,7 +299,7 @@ def format_rows(table, bits, is_int, r0, r1, buf, ov_index, ov_start, ov_blob):
     return pos, -1
 
 
-@kernel
+@kernel(inline=True)
 def _put_text(buf, pos, text):
     for i in range(text.shape[0]):
         buf[pos + i] = text[i]
@@ -369,8 +372,25 @@ class _Overrides:
         return np.array(keys, dtype=np.int64), start, blob
 
 
-def format_table(table: np.ndarray, int_columns=(), chunk_values: int = 1 << 20):
-    """The CSV lines of a float table (no header), as a sequence of bytes chunks."""
+def _format_chunk(table, bits, is_int, r0, r1) -> memoryview:
+    """Rows r0..r1-1 as CSV bytes (the compiled formatter; Python for the values it leaves)."""
+    ncol = table.shape[1]
+    buf = np.empty((r1 - r0) * ncol * (MAX_VALUE_BYTES + 1) + 32, dtype=np.uint8)
+    over = _Overrides()
+    while True:
+        n, bad = format_rows(table, bits, is_int, r0, r1, buf, *over.arrays)
+        if bad < 0:
+            return memoryview(buf)[:n]
+        r, c = divmod(int(bad), ncol)
+        over.add(int(bad), _python_format(table[r, c], bool(is_int[c])))
+
+
+def format_table(table: np.ndarray, int_columns=(), chunk_values: int = 1 << 20,
+                 threads: int | None = None):
+    """The CSV lines of a float table (no header), as a sequence of bytes chunks in order.
+
+    Chunks of about ``chunk_values`` values are formatted on up to ``threads`` threads
+    (default: the machine's cores, at most 4; the compiled formatter releases the GIL)."""
     table = np.asarray(table, dtype=np.float64)
     if table.ndim == 1:
         table = table.reshape(-1, 1)
@@ -379,19 +399,22 @@ def format_table(table: np.ndarray, int_columns=(), chunk_values: int = 1 << 20)
     is_int = np.zeros(ncol, dtype=np.bool_)
     for j in int_columns:
         is_int[j] = True
-    rows = max(1, chunk_values // max(ncol, 1))
-    buf = np.empty(rows * ncol * (MAX_VALUE_BYTES + 1) + 32, dtype=np.uint8)
     bits = table.view(np.int64)
-    over = _Overrides()
-    for r0 in range(0, nrow, rows):
-        r1 = min(nrow, r0 + rows)
-        while True:
-            n, bad = format_rows(table, bits, is_int, r0, r1, buf, *over.arrays)
-            if bad < 0:
-                break
-            r, c = divmod(int(bad), ncol)
-            over.add(int(bad), _python_format(table[r, c], bool(is_int[c])))
-        yield buf[:n].tobytes()
+    rows = max(1, chunk_values // max(ncol, 1))
+    starts = range(0, nrow, rows)
+    threads = min(4, os.cpu_count() or 1) if threads is None else max(1, threads)
+    if threads == 1 or len(starts) < 2:
+        for r0 in starts:
+            yield _format_chunk(table, bits, is_int, r0, min(nrow, r0 + rows))
+        return
+    with ThreadPoolExecutor(max_workers=threads) as pool:
+        pending = deque()
+        for r0 in starts:
+            pending.append(pool.submit(_format_chunk, table, bits, is_int, r0, min(nrow, r0 + rows)))
+            if len(pending) > threads:
+                yield pending.popleft().result()
+        while pending:
+            yield pending.popleft().result()
 
 
 def write_table_csv(path: Path, header, table: np.ndarray, int_columns=()) -> None:

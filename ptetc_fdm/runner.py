@@ -172,20 +172,30 @@ def _build_baseline(scenario: Scenario, params, top, refs, thrust_tr, surf_tr):
 
 
 def log_table(setup: Setup, rec: ArrayRecorder, every: int):
-    """Header and rows (one per logged step and UAV) of log.csv."""
-    rows = np.arange(0, rec.n, every)
-    m, n = rows.size, setup.scenario.n_uav
-    r = setup.refs
-    refs = np.column_stack([r.V_d[rows], r.V_d_dot[rows], r.att_d[rows]])       # (m, 5)
-    b = setup.bands
-    bands = np.stack([b.lo[rows], b.hi[rows]], axis=-1).reshape(m, n, 8)        # lo, hi per variable
-    held = np.concatenate([rec.thrust_held[rows][:, :, None], rec.surf_held[rows]], axis=2)
-    blocks = [np.repeat(rec.t[rows], n)[:, None], np.tile(np.arange(1, n + 1), m)[:, None],
-              rec.obs[rows].reshape(m * n, -1), np.repeat(refs, n, axis=0),
-              bands.reshape(m * n, -1), held.reshape(m * n, -1),
-              rec.signals[rows].reshape(m * n, -1)]
+    """Header and rows (one per logged step and UAV) of log.csv: every ``every``-th step
+    (events.csv keeps every event whatever ``every`` is)."""
+    rows = slice(0, rec.n, every)
+    m, n = len(range(rec.n)[rows]), setup.scenario.n_uav
     header = ("t_s", "uav") + OBS_NAMES + REF_COLUMNS + BAND_COLUMNS + HELD_COLUMNS + P.SIGNAL_NAMES
-    return header, np.column_stack(blocks)
+    out = np.empty((m, n, len(header)))                 # filled block by block, no temporaries
+    r, b = setup.refs, setup.bands
+    out[:, :, 0] = rec.t[rows][:, None]
+    out[:, :, 1] = np.arange(1, n + 1)
+    c = 2 + len(OBS_NAMES)
+    out[:, :, 2:c] = rec.obs[rows]
+    out[:, :, c] = r.V_d[rows][:, None]
+    out[:, :, c + 1] = r.V_d_dot[rows][:, None]
+    out[:, :, c + 2:c + 5] = r.att_d[rows][:, None, :]
+    c += 5
+    for j in range(4):                                  # lo, hi per variable
+        out[:, :, c + 2 * j] = b.lo[rows, :, j]
+        out[:, :, c + 2 * j + 1] = b.hi[rows, :, j]
+    c += 8
+    out[:, :, c] = rec.thrust_held[rows]
+    out[:, :, c + 1:c + 4] = rec.surf_held[rows]
+    c += 4
+    out[:, :, c:] = rec.signals[rows]
+    return header, out.reshape(m * n, len(header))
 
 
 def write_events(path: Path, rec: ArrayRecorder) -> None:

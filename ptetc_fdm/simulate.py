@@ -394,14 +394,14 @@ def _run_compiled(plant, controller, thrust_trigger, surface_trigger, grid, dist
                      surface_trigger.kind, surface_trigger.a_rel, surface_trigger.a_abs], dtype=float)
     ctrl = controller.kernel_data(grid)
     bands = np.concatenate([state_bands.lo, state_bands.hi], axis=2)     # (K, N, 8)
-    tail = (trig, bool(stop_on_band_exit), ctrl, bands, mon._f, mon._i, rec.t, rec._f, rec._b)
-    shape = (n, len(OBS_NAMES))
+    tail = (grid, trig, bool(stop_on_band_exit), ctrl, bands, mon._f, mon._i, rec.t, rec._f, rec._b)
+    shape, f64 = (n, len(OBS_NAMES)), np.dtype(np.float64)
     for k in range(n_steps):
-        if obs.shape != shape or obs.dtype != np.float64:
+        if obs.dtype is not f64 or obs.shape != shape:
             obs = np.asarray(obs, dtype=np.float64)
             if obs.shape != shape:
                 raise ValueError(f"the plant returned an observation of shape {obs.shape}, expected {shape}")
-        code, i, j = step_core(k, grid[k], obs, held_t, held_d, *tail)
+        code, i, j = step_core(k, obs, held_t, held_d, *tail)
         rec.n = k + 1
         if code:
             t = grid[k]
@@ -428,7 +428,7 @@ _BAND_COLS = np.array(BAND_OBS_COLUMNS, dtype=np.int64)
 
 
 @kernel
-def step_core(k, t, obs, held_t, held_d, trig, stop_on_band_exit, ctrl, bands, mon_f, mon_i,
+def step_core(k, obs, held_t, held_d, grid, trig, stop_on_band_exit, ctrl, bands, mon_f, mon_i,
               rec_t, rec_f, rec_b):
     """Steps 1-6 of the loop for grid step k, compiled: measure, band monitor, the law
     (:func:`ptetc_fdm.control.ptetc.kernel_step` on the controller's ``kernel_data()``),
@@ -436,6 +436,7 @@ def step_core(k, t, obs, held_t, held_d, trig, stop_on_band_exit, ctrl, bands, m
     bands (K, N, 8) are the state bands lo | hi; mon_f, mon_i the BandMonitor's buffers,
     rec_t, rec_f, rec_b the ArrayRecorder's. Returns (code, i, j): STEP_OK, or the stop
     and the first UAV i and variable j at fault (j = -1: the thrust command)."""
+    t = grid[k]
     n = obs.shape[0]
     n_obs = obs.shape[1]
     c_tc, c_sc, c_th, c_sh = n_obs, n_obs + 1, n_obs + 4, n_obs + 5

@@ -28,13 +28,14 @@ from typing import NamedTuple
 import numpy as np
 
 from ptetc_fdm.aircraft import AircraftParams
-from ptetc_fdm.control.filters import filter_rate, sig
+from ptetc_fdm.control.filters import filter_rate, sig, sig_pair
 from ptetc_fdm.control.gains import Gains, GainSchedule, LawConstants
 from ptetc_fdm.control.rbf import RBFNet, energy, net_arrays, net_energy, net_energy_row
 from ptetc_fdm.control.transform import band_margin, transition
 from ptetc_fdm.jit import kernel
-from ptetc_fdm.model import (_aero_force, _aero_moment, _control_matrix, _cross, _mtv, _mv,
-                             _r1, _r2, _r2_inv, _store3x3,
+from ptetc_fdm.model import (_aero_force, _aero_force_r3t, _aero_moment, _control_matrix,
+                             _cross, _gravity_body, _mtv, _mv, _r1, _r2, _r2_cs, _r2_inv,
+                             _r2_inv_cs, _r3t_from_velocity, _store3x3,
                              aero_force, aero_moment, body_to_ned, control_matrix, cross,
                              euler_rate_matrix, euler_rate_matrix_inv, inertia, matTvec, matvec,
                              params_array, params_from_array)
@@ -178,14 +179,14 @@ def _inv3_t(a):
             (a[0] * a[4] - a[1] * a[3]) * inv_det)
 
 
-@kernel
+@kernel(inline=True)
 def _row9(a, i):
     """a[i] of an (N, 3, 3) array as a 9-tuple."""
     return (a[i, 0, 0], a[i, 0, 1], a[i, 0, 2], a[i, 1, 0], a[i, 1, 1], a[i, 1, 2],
             a[i, 2, 0], a[i, 2, 1], a[i, 2, 2])
 
 
-@kernel
+@kernel(inline=True)
 def _row3(a, i):
     """a[i] of an (N, 3) array as a 3-tuple."""
     return a[i, 0], a[i, 1], a[i, 2]
@@ -202,7 +203,7 @@ def _mm_t(m, a):
             m[6] * a[2] + m[7] * a[5] + m[8] * a[8])
 
 
-@kernel
+@kernel(inline=True)
 def _mat9(a):
     """A (3, 3) array as a 9-tuple."""
     return (a[0, 0], a[0, 1], a[0, 2], a[1, 0], a[1, 1], a[1, 2], a[2, 0], a[2, 1], a[2, 2])
@@ -232,8 +233,10 @@ def const_matmul(m, a):
 @kernel
 def pt_feedback(x, k_a, k_b, mu, tc, c_b):
     """pi/(mu Tc) (k_a sig^(1-mu)(x) + c_b k_b sig^(1+mu)(x)): the feedback of eq. (34),
-    (61) and (65) (c_b = 1 in 34, 3^(mu/2) in 61 and 65). Elementwise (numbers or arrays)."""
-    return (np.pi / (mu * tc)) * (k_a * sig(x, 1.0 - mu) + c_b * k_b * sig(x, 1.0 + mu))
+    (61) and (65) (c_b = 1 in 34, 3^(mu/2) in 61 and 65). Elementwise (numbers or arrays);
+    the two powers come from one logarithm (:func:`ptetc_fdm.control.filters.sig_pair`)."""
+    lo, hi = sig_pair(x, 1.0 - mu, 1.0 + mu)
+    return (np.pi / (mu * tc)) * (k_a * lo + c_b * k_b * hi)
 
 
 @kernel
@@ -284,7 +287,7 @@ def graph_links(adjacency):
     return ptr, idx, w
 
 
-@kernel
+@kernel(inline=True)
 def _degree(links, i):
     """sum_j a_ij."""
     ptr, idx, w = links
@@ -294,7 +297,7 @@ def _degree(links, i):
     return deg
 
 
-@kernel
+@kernel(inline=True)
 def _received(links, i, x):
     """sum_j a_ij x_j for x (N,)."""
     ptr, idx, w = links
@@ -304,7 +307,7 @@ def _received(links, i, x):
     return s
 
 
-@kernel
+@kernel(inline=True)
 def _received_col(links, i, x, c):
     """sum_j a_ij x_jc for x (N, m)."""
     ptr, idx, w = links
@@ -321,20 +324,20 @@ def _consensus_term(lead, x_i, x_d, nb, deg, received):
     return lead * (x_i - x_d) + nb * (deg * x_i - received)
 
 
-@kernel
+@kernel(inline=True)
 def _weight_1(links, i, leader, beta_lead, beta_nb):
     """consensus_weight of UAV i."""
     return beta_lead[i] * leader[i] + beta_nb[i] * _degree(links, i)
 
 
-@kernel
+@kernel(inline=True)
 def _error_1(links, i, x, x_d, leader, beta_lead, beta_nb):
     """consensus_error of UAV i for x (N,)."""
     return _consensus_term(beta_lead[i] * leader[i], x[i], x_d, beta_nb[i], _degree(links, i),
                            _received(links, i, x))
 
 
-@kernel
+@kernel(inline=True)
 def _error_col(links, i, x, c, x_d_c, leader, beta_lead, beta_nb):
     """consensus_error of UAV i, column c, for x (N, m)."""
     return _consensus_term(beta_lead[i] * leader[i], x[i, c], x_d_c, beta_nb[i],
@@ -418,9 +421,11 @@ def consensus_feedforward(x_d_dot, nb_rate_sum, leader, beta_lead, beta_nb):
 # ---------------------------------------------------------------- speed subsystem
 @kernel
 def _speed_model_1(ac: AircraftParams, u, v, w, phi, theta, psi, speed, alpha, beta):
-    """speed_model for one UAV: (gain_T, drift)."""
-    g0, g1, g2 = _mtv(_r1(phi, theta, psi), 0.0, 0.0, ac.g)
-    f0, f1, f2 = _aero_force(ac, speed, alpha, beta)
+    """speed_model for one UAV: (gain_T, drift). R1^T g needs only roll and pitch, and
+    R3^T comes from the body velocity (ptetc_fdm.model._r3t_from_velocity)."""
+    g0, g1, g2 = _gravity_body(np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta), ac.g)
+    f0, f1, f2 = _aero_force_r3t(ac, speed, alpha, beta,
+                                 _r3t_from_velocity(u, v, w, speed, alpha, beta))
     drift = (u * (g0 + f0 / ac.m) + v * (g1 + f1 / ac.m) + w * (g2 + f2 / ac.m)) / speed
     return u / (ac.m * speed), drift
 
@@ -661,26 +666,39 @@ def neighbour_packet(ac: AircraftParams, obs, held_thrust, mode, prev_V, prev_at
     NEIGHBOUR_FD: one-step-old finite differences of V and att.
     NEIGHBOUR_NONE: the values are not used (see :func:`neighbour_rate_sums`).
     """
-    n = obs.shape[0]
-    speed, att = obs[:, 12].copy(), obs[:, 6:9].copy()
-    v_dot, att_dot = np.zeros(n), np.zeros((n, 3))
+    gain_t, drift = speed_model(ac, obs[:, 3:6], obs[:, 6:9], obs[:, 12], obs[:, 13], obs[:, 14])
+    return packet_from_model(obs, held_thrust, mode, prev_V, prev_att, dt, first, gain_t, drift)
+
+
+@kernel(inline=True)
+def _packet_1(obs, i, held_thrust, mode, prev_V, prev_att, dt, first, gain_t, drift):
+    """UAV i's packet: (V, V_dot, att (3-tuple), att_dot (3-tuple))."""
     if mode == NEIGHBOUR_FD:
-        if not first:
-            for i in range(n):
-                v_dot[i] = (speed[i] - prev_V[i]) / dt
-                for j in range(3):
-                    att_dot[i, j] = (att[i, j] - prev_att[i, j]) / dt
-        return speed, v_dot, att, att_dot
-    for i in range(n):
-        gain_t, drift = _speed_model_1(ac, obs[i, 3], obs[i, 4], obs[i, 5], obs[i, 6], obs[i, 7],
-                                       obs[i, 8], obs[i, 12], obs[i, 13], obs[i, 14])
-        v_dot[i] = gain_t * held_thrust[i] + drift
-        att_dot[i, 0], att_dot[i, 1], att_dot[i, 2] = _mv(_r2_inv(obs[i, 6], obs[i, 7]),
-                                                          obs[i, 9], obs[i, 10], obs[i, 11])
-    return speed, v_dot, att, att_dot
+        if first:
+            return obs[i, 12], 0.0, _row3(obs[:, 6:9], i), (0.0, 0.0, 0.0)
+        return (obs[i, 12], (obs[i, 12] - prev_V[i]) / dt, _row3(obs[:, 6:9], i),
+                ((obs[i, 6] - prev_att[i, 0]) / dt, (obs[i, 7] - prev_att[i, 1]) / dt,
+                 (obs[i, 8] - prev_att[i, 2]) / dt))
+    return (obs[i, 12], gain_t * held_thrust[i] + drift, _row3(obs[:, 6:9], i),
+            _mv(_r2_inv(obs[i, 6], obs[i, 7]), obs[i, 9], obs[i, 10], obs[i, 11]))
 
 
 @kernel
+def packet_from_model(obs, held_thrust, mode, prev_V, prev_att, dt, first, gain_t, drift):
+    """:func:`neighbour_packet` given each UAV's speed model (gain_T, drift) of eq. (9)
+    (:func:`speed_model`), which the speed law needs as well."""
+    n = obs.shape[0]
+    speed, v_dot, att, att_dot = np.empty(n), np.empty(n), np.empty((n, 3)), np.empty((n, 3))
+    for i in range(n):
+        speed[i], v_dot[i], a, ad = _packet_1(obs, i, held_thrust, mode, prev_V, prev_att, dt,
+                                              first, gain_t[i], drift[i])
+        for j in range(3):
+            att[i, j] = a[j]
+            att_dot[i, j] = ad[j]
+    return speed, v_dot, att, att_dot
+
+
+@kernel(inline=True)
 def _rate_sums_1(links, i, mode, v_dot, att_dot, V_d_dot, att_d_dot):
     """neighbour_rate_sums for UAV i: (V sum, att sums 0, 1, 2)."""
     if mode == NEIGHBOUR_NONE:
@@ -836,9 +854,21 @@ def control_step(obs, held_thrust, held_surf, dt, ac, j0, j0_inv, links, leader,
     sigma_max = th.a4 / (1.0 - th.a3)
     z_v, z_w = obs[:, 12:15], obs[:, 9:12]
 
-    # Neighbour information (what each UAV can send about itself).
-    v_nb, vdot_nb, att_nb, attdot_nb = neighbour_packet(
-        ac, obs, held_thrust, opt.neighbour, st.prev_V, st.prev_att, dt, first)
+    # Each UAV's speed model (eq. 9) and what it can send about itself (one pass: the
+    # neighbours' packets must all be there before the consensus errors).
+    drift = np.empty(n)
+    v_nb, vdot_nb, att_nb, attdot_nb = np.empty(n), np.empty(n), np.empty((n, 3)), np.empty((n, 3))
+    trig = np.empty((n, 4))                      # cos, sin of roll, pitch (for R2, R2^-1)
+    for i in range(n):
+        cf, sf, ct, sth = np.cos(obs[i, 6]), np.sin(obs[i, 6]), np.cos(obs[i, 7]), np.sin(obs[i, 7])
+        trig[i, 0], trig[i, 1], trig[i, 2], trig[i, 3] = cf, sf, ct, sth
+        gain_i, drift[i] = _speed_model_1(ac, obs[i, 3], obs[i, 4], obs[i, 5], obs[i, 6],
+                                          obs[i, 7], obs[i, 8], obs[i, 12], obs[i, 13], obs[i, 14])
+        v_nb[i], vdot_nb[i], a, ad = _packet_1(obs, i, held_thrust, opt.neighbour, st.prev_V,
+                                               st.prev_att, dt, first, gain_i, drift[i])
+        for j in range(3):
+            att_nb[i, j] = a[j]
+            attdot_nb[i, j] = ad[j]
 
     thrust = np.empty(n)
     delta = np.empty((n, 3))
@@ -851,10 +881,8 @@ def control_step(obs, held_thrust, held_surf, dt, ac, j0, j0_inv, links, leader,
         beta_v = _weight_1(links, i, leader, g.beta1, g.beta2)
         e_v = _error_1(links, i, v_nb, V_d, leader, g.beta1, g.beta2)
         phi_v, p_v, q_v = transition(e_v, m1[i, 0], m2[i, 0], m1_dot[i, 0], m2_dot[i, 0])
-        gain_t, drift = _speed_model_1(ac, obs[i, 3], obs[i, 4], obs[i, 5], obs[i, 6], obs[i, 7],
-                                       obs[i, 8], speed, alpha, beta)
         ff_v = _feedforward_term(g.beta1[i] * leader[i], V_d_dot, g.beta2[i], vdot_sum)
-        f_v = speed_drift_fv(p_v, q_v, beta_v, drift, ff_v)
+        f_v = speed_drift_fv(p_v, q_v, beta_v, drift[i], ff_v)
         hh_v = net_energy_row(z_v, i, net_v)
         lam_v = st.lam_v[i]
         u1 = velocity_u1(phi_v, p_v, beta_v, lam_v, hh_v, speed, obs[i, 3], ac.m, f_v,
@@ -874,8 +902,9 @@ def control_step(obs, held_thrust, held_surf, dt, ac, j0, j0_inv, links, leader,
         ff_a = (_feedforward_term(lead_a, att_d_dot[0], g.beta4[i], as0),
                 _feedforward_term(lead_a, att_d_dot[1], g.beta4[i], as1),
                 _feedforward_term(lead_a, att_d_dot[2], g.beta4[i], as2))
-        r2_inv = _r2_inv(obs[i, 6], obs[i, 7])
-        xi = _virtual_control_1(phi_a, p_a, q_a, beta_phi, _r2(obs[i, 6], obs[i, 7]), ff_a,
+        r2_inv = _r2_inv_cs(trig[i, 0], trig[i, 1], trig[i, 2], trig[i, 3])
+        r2 = _r2_cs(trig[i, 0], trig[i, 1], trig[i, 2], trig[i, 3])
+        xi = _virtual_control_1(phi_a, p_a, q_a, beta_phi, r2, ff_a,
                                 _row3(g.k21, i), _row3(g.k22, i), mu, tc, cap_rate)
         if first:
             for j in range(3):
@@ -945,38 +974,38 @@ def control_step(obs, held_thrust, held_surf, dt, ac, j0, j0_inv, links, leader,
 # per grid step the reference (V_d, V_d_dot, att_d, att_d_dot) and the error bands
 # m1, m2, m1_dot, m2_dot (N, 4 each); st the law's state, signals and margins.
 _ITEMS = ("cf", "pa", "j0", "j0_inv", "leader", "link_w", "v_centres", "v_widths", "v_axes",
-          "w_centres", "w_widths", "w_axes", "gain_s", "gain_v",
+          "v_k", "w_centres", "w_widths", "w_axes", "w_k", "gain_s", "gain_v",
           "link_ptr", "link_j", "v_counts", "w_counts", "seg")
-(_CF, _PA, _J0, _J0I, _LEAD, _LW, _VC, _VW, _VA, _WC, _WW, _WA, _GS, _GV,
+(_CF, _PA, _J0, _J0I, _LEAD, _LW, _VC, _VW, _VA, _VK, _WC, _WW, _WA, _WK, _GS, _GV,
  _LP, _LJ, _VN, _WN, _SEG) = range(len(_ITEMS))
 _INT_ITEMS = frozenset(range(_LP, _SEG + 1))
 #: Offsets in st of lam_v, lam_w, g_hat, w_d, prev_V, prev_att, signals, margins (times N).
 _ST_SIZES = (1, 3, 1, 3, 1, 3, N_SIGNALS, 4)
 
 
-@kernel
+@kernel(inline=True)
 def _item1(buf, lay, j):
     return buf[lay[j, 0]:lay[j, 0] + lay[j, 1]]
 
 
-@kernel
+@kernel(inline=True)
 def _item2(buf, lay, j):
     return buf[lay[j, 0]:lay[j, 0] + lay[j, 1] * lay[j, 2]].reshape((lay[j, 1], lay[j, 2]))
 
 
-@kernel
+@kernel(inline=True)
 def _item3(buf, lay, j):
     size = lay[j, 1] * lay[j, 2] * lay[j, 3]
     return buf[lay[j, 0]:lay[j, 0] + size].reshape((lay[j, 1], lay[j, 2], lay[j, 3]))
 
 
-@kernel
+@kernel(inline=True)
 def _item4(buf, lay, j):
     size = lay[j, 1] * lay[j, 2] * lay[j, 3] * lay[j, 4]
     return buf[lay[j, 0]:lay[j, 0] + size].reshape((lay[j, 1], lay[j, 2], lay[j, 3], lay[j, 4]))
 
 
-@kernel
+@kernel(inline=True)
 def _state_views(st, n):
     """lam_v, lam_w, g_hat, w_d, prev_V, prev_att, signals, margins: views of st."""
     o1, o2, o3, o4 = n, 4 * n, 5 * n, 8 * n
@@ -1003,9 +1032,9 @@ def kernel_step(k, obs, held_thrust, held_surf, par, ipar, lay, tab, st, steps):
               gs[s, 10])
     links = (_item1(ipar, lay, _LP), _item1(ipar, lay, _LJ), _item1(par, lay, _LW))
     net_v = (_item2(par, lay, _VC), _item1(par, lay, _VW), _item2(par, lay, _VA),
-             _item1(ipar, lay, _VN))
+             _item1(ipar, lay, _VN), _item1(par, lay, _VK))
     net_w = (_item2(par, lay, _WC), _item1(par, lay, _WW), _item2(par, lay, _WA),
-             _item1(ipar, lay, _WN))
+             _item1(ipar, lay, _WN), _item1(par, lay, _WK))
     lam_v, lam_w, g_hat, w_d, prev_V, prev_att, signals, margins = _state_views(st, n)
     row = tab[k]
     b = 8 + 4 * n
@@ -1142,7 +1171,8 @@ class PTETCController:
         self._par, self._ipar, self._lay = pack_items({
             _CF: cf, _PA: params_array(aircraft), _J0: self.j0, _J0I: self.j0_inv,
             _LEAD: self.graph.leader, _LW: links[2], _VC: net_v[0], _VW: net_v[1],
-            _VA: net_v[2], _WC: net_w[0], _WW: net_w[1], _WA: net_w[2], _GS: gs, _GV: gv,
+            _VA: net_v[2], _VK: net_v[4], _WC: net_w[0], _WW: net_w[1], _WA: net_w[2],
+            _WK: net_w[4], _GS: gs, _GV: gv,
             _LP: links[0], _LJ: links[1], _VN: net_v[3], _WN: net_w[3],
             _SEG: np.zeros(k_grid, dtype=np.int64)})
         o_seg = self._lay[_SEG, 0]

@@ -38,7 +38,7 @@ def grid_net(axes, widths) -> RBFNet:
     return RBFNet(centres, widths)
 
 
-@kernel
+@kernel(inline=True)
 def _d2(z, i, centres, k, widths):
     """sum_d ((z_id - c_kd) / w_d)^2: the squared scaled distance of input i to centre k."""
     d2 = 0.0
@@ -59,7 +59,7 @@ def basis(z, centres, widths):
     return h
 
 
-@kernel
+@kernel(inline=True)
 def energy_row(z, i, centres, widths):
     """h(Z_i)^T h(Z_i) for row i of the inputs z."""
     acc = 0.0
@@ -98,21 +98,23 @@ def grid_axes(centres):
     return axes, counts
 
 
-@kernel
-def energy_grid_row(z, i, axes, counts, widths):
+@kernel(inline=True)
+def energy_grid_row(z, i, axes, counts, neg_inv_w2):
     """:func:`energy_row` for a grid network (:func:`grid_axes`), factorised: with
     h_k^2 = exp(-d2_k) = prod_d exp(-((z_d - c_kd)/w_d)^2) and the centres a full grid,
 
-        h^T h = prod_d sum_a exp(-((z_d - axes[d, a]) / w_d)^2)
+        h^T h = prod_d sum_a exp(-(z_d - axes[d, a])^2 / w_d^2)
 
-    (4 + 3 + 3 exponentials instead of 36 for the speed network); equal to
-    :func:`energy_row` to round-off."""
+    (4 + 3 + 3 exponentials instead of 36 for the speed network; neg_inv_w2 = -1/w^2);
+    equal to :func:`energy_row` to round-off."""
     prod = 1.0
     for d in range(axes.shape[0]):
         acc = 0.0
+        zd = z[i, d]
+        k = neg_inv_w2[d]
         for a in range(counts[d]):
-            diff = (z[i, d] - axes[d, a]) / widths[d]
-            acc += np.exp(-(diff * diff))
+            diff = zd - axes[d, a]
+            acc += np.exp(k * diff * diff)
         prod *= acc
     return prod
 
@@ -120,19 +122,20 @@ def energy_grid_row(z, i, axes, counts, widths):
 @kernel
 def energy_grid(z, axes, counts, widths):
     """:func:`energy` for a grid network, factorised (:func:`energy_grid_row`)."""
+    k = -1.0 / (widths * widths)
     out = np.empty(z.shape[0])
     for i in range(z.shape[0]):
-        out[i] = energy_grid_row(z, i, axes, counts, widths)
+        out[i] = energy_grid_row(z, i, axes, counts, k)
     return out
 
 
-@kernel
+@kernel(inline=True)
 def net_energy_row(z, i, net):
-    """h^T h of row i for the network ``net`` = (centres, widths, axes, counts)
+    """h^T h of row i for the network ``net`` = (centres, widths, axes, counts, -1/widths^2)
     (:func:`net_arrays`): factorised for a grid, the plain sum otherwise."""
-    centres, widths, axes, counts = net
+    centres, widths, axes, counts, neg_inv_w2 = net
     if axes.shape[1] > 0:
-        return energy_grid_row(z, i, axes, counts, widths)
+        return energy_grid_row(z, i, axes, counts, neg_inv_w2)
     return energy_row(z, i, centres, widths)
 
 
@@ -146,11 +149,11 @@ def net_energy(z, net):
 
 
 def net_arrays(net: RBFNet):
-    """(centres, widths, axes, counts) of a network, for :func:`net_energy`."""
+    """(centres, widths, axes, counts, -1/widths^2) of a network, for :func:`net_energy`."""
     centres = np.ascontiguousarray(net.centres, dtype=np.float64)
     widths = np.ascontiguousarray(net.widths, dtype=np.float64)
     axes, counts = grid_axes(centres)
-    return centres, widths, np.ascontiguousarray(axes), counts
+    return centres, widths, np.ascontiguousarray(axes), counts, -1.0 / (widths * widths)
 
 
 def default_speed_net() -> RBFNet:

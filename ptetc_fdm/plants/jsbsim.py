@@ -53,6 +53,7 @@ the input one step late must get zero disturbances on its first step.
 from __future__ import annotations
 
 import math
+import operator
 import tempfile
 from pathlib import Path
 from typing import Mapping, Sequence
@@ -112,6 +113,7 @@ _READ = (
 _SCALE = np.array([M_PER_FT, M_PER_FT, -M_PER_FT, M_PER_FT, M_PER_FT, M_PER_FT,
                    1.0, 1.0, 1.0, 1.0, 1.0, 1.0, M_PER_FT, 1.0, 1.0])
 _TWO_PI = 2.0 * math.pi
+_call = operator.call
 _quiet = False
 
 
@@ -266,6 +268,8 @@ class JSBSimPlant(Plant):
                                    dtype=np.int64)
         self._angles = np.zeros(2 * self.n_uav)
         self._pre = range(substeps - 1)
+        self._all_gets = [g for gets in self._get for g in gets]
+        self._n_reads = len(self._all_gets)
 
     # -- environment ----------------------------------------------------------------
     def planet_xml(self, ref_altitude_m: float = 100.0) -> str:
@@ -324,11 +328,9 @@ class JSBSimPlant(Plant):
     def step(self, thrust, surfaces, d_v, d_w):
         if self._restart_at is not None:
             return self._step_restart(thrust, surfaces, d_v, d_w)
-        flat = []
-        extend = flat.extend
-        pre = range(self.substeps - 1)
-        for run, s, gets, t, (a, e, r), (vx, vy, vz), (wx, wy, wz) in zip(
-                self._run, self._set, self._get,
+        pre = self._pre
+        for run, s, t, (a, e, r), (vx, vy, vz), (wx, wy, wz) in zip(
+                self._run, self._set,
                 thrust.tolist(), surfaces.tolist(), d_v.tolist(), d_w.tolist()):
             for _ in pre:
                 run()
@@ -336,8 +338,18 @@ class JSBSimPlant(Plant):
             s[4](vx); s[5](vy); s[6](vz)
             s[7](wx); s[8](wy); s[9](wz)
             run()
-            extend([g() for g in gets])
-        return self._observe(flat)
+        return self._read_observation()
+
+    def _observe(self, flat: list) -> np.ndarray:
+        """Raw JSBSim values (N*15, JSBSim units) -> (N, 15) SI observation."""
+        return _si_observation(np.array(flat), self._scale_flat, self._offset_flat,
+                               self._angle_idx, self._angles)
+
+    def _read_observation(self) -> np.ndarray:
+        """The 15 state properties of every FDM, read in one C-level loop, as SI."""
+        raw = np.fromiter(map(_call, self._all_gets), np.float64, self._n_reads)
+        return _si_observation(raw, self._scale_flat, self._offset_flat, self._angle_idx,
+                               self._angles)
 
     def _step_restart(self, thrust, surfaces, d_v, d_w):
         """step() with the multistep restart after a change of thrust or surfaces.
@@ -348,27 +360,25 @@ class JSBSimPlant(Plant):
         rate integrators are run as Euler, then AB2, then the configured one, so
         that the jump is integrated as the zero-order hold it is.
         """
-        flat = []
-        extend = flat.extend
         last_pre = self.substeps - 1
         pre = self._pre
         seq = self._restart_seq
         n_seq = len(seq)
         restart, last_u = self._restart_at, self._last_u
-        runs, sets, gets = self._run, self._set, self._get
+        runs, sets = self._run, self._set
         tl, sl, vl, wl = thrust.tolist(), surfaces.tolist(), d_v.tolist(), d_w.tolist()
         for i in range(self.n_uav):
             run, s = runs[i], sets[i]
             t = tl[i]
             a, e, r = sl[i]
+            vx, vy, vz = vl[i]
+            wx, wy, wz = wl[i]
             k = restart[i]
             if k >= n_seq:          # no restart under way: the plain substeps
                 for _ in pre:
                     run()
                 s[0](t); s[1](a); s[2](e); s[3](r)
-                vx, vy, vz = vl[i]
                 s[4](vx); s[5](vy); s[6](vz)
-                wx, wy, wz = wl[i]
                 s[7](wx); s[8](wy); s[9](wz)
                 run()
             else:
@@ -379,9 +389,7 @@ class JSBSimPlant(Plant):
                         k += 1
                     if j == last_pre:
                         s[0](t); s[1](a); s[2](e); s[3](r)
-                        vx, vy, vz = vl[i]
                         s[4](vx); s[5](vy); s[6](vz)
-                        wx, wy, wz = wl[i]
                         s[7](wx); s[8](wy); s[9](wz)
                     run()
             u = (t, a, e, r)
@@ -389,17 +397,11 @@ class JSBSimPlant(Plant):
                 last_u[i] = u
                 k = 0
             restart[i] = k
-            extend([g() for g in gets[i]])
-        return self._observe(flat)
-
-    def _observe(self, flat: list) -> np.ndarray:
-        """Raw JSBSim values (N*15, JSBSim units) -> (N, 15) SI observation."""
-        return _si_observation(np.array(flat), self._scale_flat, self._offset_flat,
-                               self._angle_idx, self._angles)
+        return self._read_observation()
 
     def close(self) -> None:
         self._set, self._get, self._run, self._nodes = [], [], [], []
-        self._rate_set = []
+        self._rate_set, self._all_gets = [], []
         self.fdms = []
 
 

@@ -2,7 +2,7 @@
 
 Used by the tests and by the experiments behind docs/controller.md:
 
-    PYTHONPATH=. python -m tests.control.paper_case [seconds] [key=value ...] [jit=1] [save=x.npz]
+    PYTHONPATH=. python -m tests.control.paper_case [seconds] [key=value ...] [save=x.npz]
 
 :func:`build` defaults to the recommended configuration (docs/controller.md): certainty
 equivalence, model-based neighbour rates, network band mapping, beta2 = beta4 = 0.05,
@@ -243,34 +243,6 @@ def report(case, res, settle=3.0):
     return out
 
 
-_SETUP_ONLY = ("error_bands", "neighbour_loop_gain", "new_state", "thresholds_from_triggers",
-               "build_controller", "check_graph", "default_speed_net", "default_rate_net",
-               "grid_net", "settling_time")
-
-
-def jit_everything(cache=True):
-    """Experiments only: replace the kernel functions of the model, the plant and the law by
-    numba-compiled versions (checks that the kernel is in numba's subset, and runs ~20x faster)."""
-    import types
-
-    import numba
-
-    from ptetc_fdm import model
-    from ptetc_fdm.control import filters, transform
-    from ptetc_fdm.plants import analytic
-    mods = [model, transform, filters, rbf, P, analytic]
-    jitted = {}
-    for m in mods:
-        for name, f in list(vars(m).items()):
-            if (isinstance(f, types.FunctionType) and f.__module__ == m.__name__
-                    and name not in _SETUP_ONLY):
-                jitted[(m.__name__, name)] = numba.njit(cache=cache)(f)
-    for m in mods:
-        for name, f in list(vars(m).items()):
-            if isinstance(f, types.FunctionType) and (f.__module__, f.__name__) in jitted:
-                setattr(m, name, jitted[(f.__module__, f.__name__)])
-
-
 if __name__ == "__main__":
     secs = float(sys.argv[1]) if len(sys.argv) > 1 else 3.0
     kw = dict(a.split("=") for a in sys.argv[2:])
@@ -279,8 +251,6 @@ if __name__ == "__main__":
     if "g_hat0" in kw:
         kw["g_hat0"] = float(kw["g_hat0"])
     save = kw.pop("save", None)
-    if kw.pop("jit", "0") == "1":
-        jit_everything()
     case = build(secs, **kw)
     t0 = time.perf_counter()
     try:
