@@ -53,9 +53,12 @@ def params_from_array(a) -> AircraftParams:
 @kernel
 def _r1(phi, theta, psi):
     """R1 of eq. (2) for one UAV, row by row (9 values)."""
-    cf, sf = np.cos(phi), np.sin(phi)
-    ct, st = np.cos(theta), np.sin(theta)
-    cp, sp = np.cos(psi), np.sin(psi)
+    return _r1_cs(np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta), np.cos(psi), np.sin(psi))
+
+
+@kernel
+def _r1_cs(cf, sf, ct, st, cp, sp):
+    """R1 from the cosines and sines of roll, pitch and yaw."""
     return (cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * st * cf,
             sp * ct, cp * cf + sp * st * sf, -cp * sf + sp * st * cf,
             -st, ct * sf, ct * cf)
@@ -385,41 +388,54 @@ def control_matrix(p: AircraftParams, speed: np.ndarray) -> np.ndarray:
     return c
 
 
+@kernel(inline=True)
+def _xdot_row(p: AircraftParams, ji, jm, src, r, i, thrust, surfaces, d_v, d_w, out, o):
+    """Eq. (1) for UAV i in state src[r] (12,): writes out[o] (12,) = x_dot for its inputs
+    thrust[i], surfaces[i], d_v[i], d_w[i]; ji, jm are J^-1 and J as 9-tuples. (Rows by
+    index, not as views: a view costs two atomic reference-count updates.)"""
+    u, v, w = src[r, 3], src[r, 4], src[r, 5]
+    phi, theta, psi = src[r, 6], src[r, 7], src[r, 8]
+    rp, rq, rr = src[r, 9], src[r, 10], src[r, 11]
+    speed, alpha, beta = _air(u, v, w)
+    cf, sf, ct, st = np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta)
+    r1 = _r1_cs(cf, sf, ct, st, np.cos(psi), np.sin(psi))
+    out[o, 0], out[o, 1], out[o, 2] = _mv(r1, u, v, w)
+
+    fx, fy, fz = _aero_force_r3t(p, speed, alpha, beta,
+                                 _r3t_from_velocity(u, v, w, speed, alpha, beta))
+    fx += thrust[i]
+    cx, cy, cz = _cross(rp, rq, rr, u, v, w)
+    gx, gy, gz = _mtv(r1, 0.0, 0.0, p.g)
+    out[o, 3] = -cx + gx + fx / p.m + d_v[i, 0]
+    out[o, 4] = -cy + gy + fy / p.m + d_v[i, 1]
+    out[o, 5] = -cz + gz + fz / p.m + d_v[i, 2]
+
+    out[o, 6], out[o, 7], out[o, 8] = _mv(_r2_inv_cs(cf, sf, ct, st), rp, rq, rr)
+
+    jw0, jw1, jw2 = _mv(jm, rp, rq, rr)
+    gyr0, gyr1, gyr2 = _cross(rp, rq, rr, jw0, jw1, jw2)
+    a0, a1, a2 = _aero_moment(p, speed, alpha, beta, rp, rq, rr)
+    c0, c1, c2 = _mv(_control_matrix(p, speed), surfaces[i, 0], surfaces[i, 1], surfaces[i, 2])
+    m0, m1, m2 = -gyr0 + a0 + c0, -gyr1 + a1 + c1, -gyr2 + a2 + c2
+    o0, o1, o2 = _mv(ji, m0, m1, m2)
+    out[o, 9] = o0 + d_w[i, 0]
+    out[o, 10] = o1 + d_w[i, 1]
+    out[o, 11] = o2 + d_w[i, 2]
+
+
 @kernel
 def state_derivative(p: AircraftParams, j_inv: np.ndarray, x: np.ndarray, thrust: np.ndarray,
                      surfaces: np.ndarray, d_v: np.ndarray, d_w: np.ndarray) -> np.ndarray:
     """Eq. (1): time derivative of the (N, 12) state for thrust (N,), surfaces (N, 3),
     disturbances d_v (N, 3) in m/s^2 and d_w (N, 3) in rad/s^2."""
     xdot = np.empty(x.shape)
-    ji = (j_inv[0, 0], j_inv[0, 1], j_inv[0, 2], j_inv[1, 0], j_inv[1, 1], j_inv[1, 2],
-          j_inv[2, 0], j_inv[2, 1], j_inv[2, 2])
-    jm = _inertia(p)
+    ji, jm = _mat9_of(j_inv), _inertia(p)
     for i in range(x.shape[0]):
-        u, v, w = x[i, 3], x[i, 4], x[i, 5]
-        phi, theta, psi = x[i, 6], x[i, 7], x[i, 8]
-        rp, rq, rr = x[i, 9], x[i, 10], x[i, 11]
-        speed, alpha, beta = _air(u, v, w)
-        r1 = _r1(phi, theta, psi)
-        xdot[i, 0], xdot[i, 1], xdot[i, 2] = _mv(r1, u, v, w)
-
-        fx, fy, fz = _aero_force_r3t(p, speed, alpha, beta,
-                                     _r3t_from_velocity(u, v, w, speed, alpha, beta))
-        fx += thrust[i]
-        cx, cy, cz = _cross(rp, rq, rr, u, v, w)
-        gx, gy, gz = _mtv(r1, 0.0, 0.0, p.g)
-        xdot[i, 3] = -cx + gx + fx / p.m + d_v[i, 0]
-        xdot[i, 4] = -cy + gy + fy / p.m + d_v[i, 1]
-        xdot[i, 5] = -cz + gz + fz / p.m + d_v[i, 2]
-
-        xdot[i, 6], xdot[i, 7], xdot[i, 8] = _mv(_r2_inv(phi, theta), rp, rq, rr)
-
-        jw0, jw1, jw2 = _mv(jm, rp, rq, rr)
-        gyr0, gyr1, gyr2 = _cross(rp, rq, rr, jw0, jw1, jw2)
-        a0, a1, a2 = _aero_moment(p, speed, alpha, beta, rp, rq, rr)
-        c0, c1, c2 = _mv(_control_matrix(p, speed), surfaces[i, 0], surfaces[i, 1], surfaces[i, 2])
-        m0, m1, m2 = -gyr0 + a0 + c0, -gyr1 + a1 + c1, -gyr2 + a2 + c2
-        o0, o1, o2 = _mv(ji, m0, m1, m2)
-        xdot[i, 9] = o0 + d_w[i, 0]
-        xdot[i, 10] = o1 + d_w[i, 1]
-        xdot[i, 11] = o2 + d_w[i, 2]
+        _xdot_row(p, ji, jm, x, i, i, thrust, surfaces, d_v, d_w, xdot, i)
     return xdot
+
+
+@kernel(inline=True)
+def _mat9_of(a):
+    """A (3, 3) array as a row-by-row 9-tuple."""
+    return (a[0, 0], a[0, 1], a[0, 2], a[1, 0], a[1, 1], a[1, 2], a[2, 0], a[2, 1], a[2, 2])

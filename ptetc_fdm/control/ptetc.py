@@ -30,7 +30,7 @@ import numpy as np
 from ptetc_fdm.aircraft import AircraftParams
 from ptetc_fdm.control.filters import filter_rate, sig, sig_pair
 from ptetc_fdm.control.gains import Gains, GainSchedule, LawConstants
-from ptetc_fdm.control.rbf import RBFNet, energy, net_arrays, net_energy, net_energy_row
+from ptetc_fdm.control.rbf import RBFNet, energy, net_arrays, net_energy
 from ptetc_fdm.control.transform import band_margin, transition
 from ptetc_fdm.jit import kernel
 from ptetc_fdm.model import (_aero_force, _aero_force_r3t, _aero_moment, _control_matrix,
@@ -237,6 +237,12 @@ def pt_feedback(x, k_a, k_b, mu, tc, c_b):
     the two powers come from one logarithm (:func:`ptetc_fdm.control.filters.sig_pair`)."""
     lo, hi = sig_pair(x, 1.0 - mu, 1.0 + mu)
     return (np.pi / (mu * tc)) * (k_a * lo + c_b * k_b * hi)
+
+
+@kernel
+def lemma2_factor(mu):
+    """3^(mu/2): the factor of k_b in the feedback of eq. (61) and (65) (Lemma 2, n = 3)."""
+    return 3.0 ** (0.5 * mu)
 
 
 @kernel
@@ -498,9 +504,9 @@ def _xi_bracket(phi, p, q, beta_phi, feedforward, k21, k22, mu, tc, c_b, cap_rat
 
 
 @kernel
-def _virtual_control_1(phi, p, q, beta_phi, r2, feedforward, k21, k22, mu, tc, cap_rate):
-    """virtual_control for one UAV: phi, p, q, feedforward, k21, k22 3-tuples, r2 a 9-tuple."""
-    c_b = 3.0 ** (0.5 * mu)
+def _virtual_control_1(phi, p, q, beta_phi, r2, feedforward, k21, k22, mu, tc, c_b, cap_rate):
+    """virtual_control for one UAV: phi, p, q, feedforward, k21, k22 3-tuples, r2 a 9-tuple,
+    c_b = :func:`lemma2_factor` (mu)."""
     y0 = _xi_bracket(phi[0], p[0], q[0], beta_phi, feedforward[0], k21[0], k22[0], mu, tc, c_b, cap_rate)
     y1 = _xi_bracket(phi[1], p[1], q[1], beta_phi, feedforward[1], k21[1], k22[1], mu, tc, c_b, cap_rate)
     y2 = _xi_bracket(phi[2], p[2], q[2], beta_phi, feedforward[2], k21[2], k22[2], mu, tc, c_b, cap_rate)
@@ -520,10 +526,11 @@ def virtual_control(phi, p, q, beta_phi, r2, feedforward, k21, k22, mu, tc, cap_
     """
     n = phi.shape[0]
     xi = np.empty((n, 3))
+    c_b = lemma2_factor(mu)
     for i in range(n):
         xi[i, 0], xi[i, 1], xi[i, 2] = _virtual_control_1(
             _row3(phi, i), _row3(p, i), _row3(q, i), beta_phi[i], _row9(r2, i),
-            _row3(feedforward, i), _row3(k21, i), _row3(k22, i), mu, tc, cap_rate)
+            _row3(feedforward, i), _row3(k21, i), _row3(k22, i), mu, tc, c_b, cap_rate)
     return xi
 
 
@@ -558,10 +565,10 @@ def _u2_axis(e, k31, k32, mu, tc, c_b, kl, ts, f_w, bas, cross, w_d_dot, varsigm
 
 
 @kernel
-def _rate_u2_1(e_w, k31, k32, mu, tc, K_w, lam_w, varsigma, f_w, b_abs_sigma, p_phi, beta_phi,
-               r2_inv, phi_phi, w_d_dot, cross_term, cap_rate):
-    """rate_u2 for one UAV: 3-tuples (r2_inv a 9-tuple), beta_phi a number."""
-    c_b = 3.0 ** (0.5 * mu)
+def _rate_u2_1(e_w, k31, k32, mu, tc, c_b, K_w, lam_w, varsigma, f_w, b_abs_sigma, p_phi,
+               beta_phi, r2_inv, phi_phi, w_d_dot, cross_term, cap_rate):
+    """rate_u2 for one UAV: 3-tuples (r2_inv a 9-tuple), beta_phi a number,
+    c_b = :func:`lemma2_factor` (mu)."""
     kl0, kl1, kl2 = K_w[0] * lam_w[0], K_w[1] * lam_w[1], K_w[2] * lam_w[2]
     ts = np.tanh((e_w[0] * kl0 + e_w[1] * kl1 + e_w[2] * kl2) / (2.0 * varsigma))
     x0, x1, x2 = _mtv(r2_inv, p_phi[0] * beta_phi * phi_phi[0], p_phi[1] * beta_phi * phi_phi[1],
@@ -591,9 +598,10 @@ def rate_u2(e_w, k31, k32, mu, tc, K_w, lam_w, varsigma, f_w, b_abs_sigma, p_phi
     """
     n = e_w.shape[0]
     u2 = np.empty((n, 3))
+    c_b = lemma2_factor(mu)
     for i in range(n):
         u2[i, 0], u2[i, 1], u2[i, 2] = _rate_u2_1(
-            _row3(e_w, i), _row3(k31, i), _row3(k32, i), mu, tc, _row3(K_w, i), _row3(lam_w, i),
+            _row3(e_w, i), _row3(k31, i), _row3(k32, i), mu, tc, c_b, _row3(K_w, i), _row3(lam_w, i),
             varsigma, _row3(f_w, i), _row3(b_abs_sigma, i), _row3(p_phi, i), beta_phi[i],
             _row9(r2_inv, i), _row3(phi_phi, i), _row3(w_d_dot, i), cross_term, cap_rate)
     return u2
@@ -675,11 +683,11 @@ def _packet_1(obs, i, held_thrust, mode, prev_V, prev_att, dt, first, gain_t, dr
     """UAV i's packet: (V, V_dot, att (3-tuple), att_dot (3-tuple))."""
     if mode == NEIGHBOUR_FD:
         if first:
-            return obs[i, 12], 0.0, _row3(obs[:, 6:9], i), (0.0, 0.0, 0.0)
-        return (obs[i, 12], (obs[i, 12] - prev_V[i]) / dt, _row3(obs[:, 6:9], i),
+            return obs[i, 12], 0.0, (obs[i, 6], obs[i, 7], obs[i, 8]), (0.0, 0.0, 0.0)
+        return (obs[i, 12], (obs[i, 12] - prev_V[i]) / dt, (obs[i, 6], obs[i, 7], obs[i, 8]),
                 ((obs[i, 6] - prev_att[i, 0]) / dt, (obs[i, 7] - prev_att[i, 1]) / dt,
                  (obs[i, 8] - prev_att[i, 2]) / dt))
-    return (obs[i, 12], gain_t * held_thrust[i] + drift, _row3(obs[:, 6:9], i),
+    return (obs[i, 12], gain_t * held_thrust[i] + drift, (obs[i, 6], obs[i, 7], obs[i, 8]),
             _mv(_r2_inv(obs[i, 6], obs[i, 7]), obs[i, 9], obs[i, 10], obs[i, 11]))
 
 
@@ -850,6 +858,7 @@ def control_step(obs, held_thrust, held_surf, dt, ac, j0, j0_inv, links, leader,
     first = st.steps[0] == 0
     cap_rate = opt.gain_cap / dt
     mu, tc, vs = c.mu, c.Tc, c.varsigma
+    c_b = lemma2_factor(mu)
     jt, jit = _mat9(j0), _mat9(j0_inv)
     sigma_max = th.a4 / (1.0 - th.a3)
     z_v, z_w = obs[:, 12:15], obs[:, 9:12]
@@ -870,31 +879,38 @@ def control_step(obs, held_thrust, held_surf, dt, ac, j0, j0_inv, links, leader,
             att_nb[i, j] = a[j]
             attdot_nb[i, j] = ad[j]
 
+    # What involves the graph or the networks, for all UAVs at once (batched calls: a
+    # helper taking arrays inside the per-UAV loop would cost atomic reference counts).
+    beta_v_all = consensus_weight_links(links, leader, g.beta1, g.beta2)
+    beta_phi_all = consensus_weight_links(links, leader, g.beta3, g.beta4)
+    e_v_all = consensus_error_links(v_nb, V_d, links, leader, g.beta1, g.beta2)
+    e_a_all = consensus_error_links(att_nb, att_d, links, leader, g.beta3, g.beta4)
+    vdot_sums, att_sums = neighbour_rate_sums_links(links, opt.neighbour, vdot_nb, attdot_nb,
+                                                    V_d_dot, att_d_dot)
+    hh_v_all, hh_w_all = net_energy(z_v, net_v), net_energy(z_w, net_w)
+
     thrust = np.empty(n)
     delta = np.empty((n, 3))
     for i in range(n):
         speed, alpha, beta = obs[i, 12], obs[i, 13], obs[i, 14]
-        vdot_sum, as0, as1, as2 = _rate_sums_1(links, i, opt.neighbour, vdot_nb, attdot_nb,
-                                               V_d_dot, att_d_dot)
+        vdot_sum, as0, as1, as2 = vdot_sums[i], att_sums[i, 0], att_sums[i, 1], att_sums[i, 2]
 
         # ---- speed: eq. (23)-(26), (33)-(35)
-        beta_v = _weight_1(links, i, leader, g.beta1, g.beta2)
-        e_v = _error_1(links, i, v_nb, V_d, leader, g.beta1, g.beta2)
+        beta_v = beta_v_all[i]
+        e_v = e_v_all[i]
         phi_v, p_v, q_v = transition(e_v, m1[i, 0], m2[i, 0], m1_dot[i, 0], m2_dot[i, 0])
         ff_v = _feedforward_term(g.beta1[i] * leader[i], V_d_dot, g.beta2[i], vdot_sum)
         f_v = speed_drift_fv(p_v, q_v, beta_v, drift[i], ff_v)
-        hh_v = net_energy_row(z_v, i, net_v)
+        hh_v = hh_v_all[i]
         lam_v = st.lam_v[i]
         u1 = velocity_u1(phi_v, p_v, beta_v, lam_v, hh_v, speed, obs[i, 3], ac.m, f_v,
                          g.k11[i], g.k12[i], mu, tc, vs, th.a1, th.a2, cap_rate)
         thrust[i] = thrust_law(u1, p_v, beta_v, speed, obs[i, 3], ac.m, th.a1)
 
         # ---- attitude: eq. (28)-(29), (64)-(66)
-        beta_phi = _weight_1(links, i, leader, g.beta3, g.beta4)
+        beta_phi = beta_phi_all[i]
         lead_a = g.beta3[i] * leader[i]
-        e_a = (_error_col(links, i, att_nb, 0, att_d[0], leader, g.beta3, g.beta4),
-               _error_col(links, i, att_nb, 1, att_d[1], leader, g.beta3, g.beta4),
-               _error_col(links, i, att_nb, 2, att_d[2], leader, g.beta3, g.beta4))
+        e_a = (e_a_all[i, 0], e_a_all[i, 1], e_a_all[i, 2])
         t0 = transition(e_a[0], m1[i, 1], m2[i, 1], m1_dot[i, 1], m2_dot[i, 1])
         t1 = transition(e_a[1], m1[i, 2], m2[i, 2], m1_dot[i, 2], m2_dot[i, 2])
         t2 = transition(e_a[2], m1[i, 3], m2[i, 3], m1_dot[i, 3], m2_dot[i, 3])
@@ -905,7 +921,7 @@ def control_step(obs, held_thrust, held_surf, dt, ac, j0, j0_inv, links, leader,
         r2_inv = _r2_inv_cs(trig[i, 0], trig[i, 1], trig[i, 2], trig[i, 3])
         r2 = _r2_cs(trig[i, 0], trig[i, 1], trig[i, 2], trig[i, 3])
         xi = _virtual_control_1(phi_a, p_a, q_a, beta_phi, r2, ff_a,
-                                _row3(g.k21, i), _row3(g.k22, i), mu, tc, cap_rate)
+                                _row3(g.k21, i), _row3(g.k22, i), mu, tc, c_b, cap_rate)
         if first:
             for j in range(3):
                 st.w_d[i, j] = xi[j] if opt.filter_init == FILTER_INIT_XI else obs[i, 9 + j]
@@ -915,7 +931,7 @@ def control_step(obs, held_thrust, held_surf, dt, ac, j0, j0_inv, links, leader,
 
         # ---- rates: eq. (59)-(63)
         e_w = (obs[i, 9] - w_d[0], obs[i, 10] - w_d[1], obs[i, 11] - w_d[2])
-        hh_w = net_energy_row(z_w, i, net_w)
+        hh_w = hh_w_all[i]
         k_w = (e_w[0] * hh_w, e_w[1] * hh_w, e_w[2] * hh_w)
         f_w = _rate_drift_1(ac, jt, jit, speed, alpha, beta, obs[i, 9], obs[i, 10], obs[i, 11])
         b = _mm_t(jit, _control_matrix(ac, speed))
@@ -923,7 +939,7 @@ def control_step(obs, held_thrust, held_surf, dt, ac, j0, j0_inv, links, leader,
                (np.abs(b[3]) + np.abs(b[4]) + np.abs(b[5])) * sigma_max,
                (np.abs(b[6]) + np.abs(b[7]) + np.abs(b[8])) * sigma_max)
         lam_w = _row3(st.lam_w, i)
-        u2 = _rate_u2_1(e_w, _row3(g.k31, i), _row3(g.k32, i), mu, tc, k_w, lam_w, vs, f_w, bas,
+        u2 = _rate_u2_1(e_w, _row3(g.k31, i), _row3(g.k32, i), mu, tc, c_b, k_w, lam_w, vs, f_w, bas,
                         p_a, beta_phi, r2_inv, phi_a, w_d_dot, opt.cross_term, cap_rate)
         s_w = e_w[0] * u2[0] + e_w[1] * u2[1] + e_w[2] * u2[2]
         g_hat = st.g_hat[i]

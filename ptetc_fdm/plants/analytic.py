@@ -6,18 +6,35 @@ import numpy as np
 
 from ptetc_fdm.aircraft import AircraftParams
 from ptetc_fdm.jit import kernel
-from ptetc_fdm.model import _air, inertia, params_array, params_from_array, state_derivative
+from ptetc_fdm.model import (_air, _inertia, _mat9_of, _xdot_row, inertia, params_array,
+                             params_from_array)
 from ptetc_fdm.plants.base import Plant, observe
 
 
 @kernel
 def rk4_step(p: AircraftParams, j_inv, x, dt, thrust, surfaces, d_v, d_w):
-    """One classical Runge-Kutta step of eq. (1), inputs held over the step."""
-    k1 = state_derivative(p, j_inv, x, thrust, surfaces, d_v, d_w)
-    k2 = state_derivative(p, j_inv, x + 0.5 * dt * k1, thrust, surfaces, d_v, d_w)
-    k3 = state_derivative(p, j_inv, x + 0.5 * dt * k2, thrust, surfaces, d_v, d_w)
-    k4 = state_derivative(p, j_inv, x + dt * k3, thrust, surfaces, d_v, d_w)
-    return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    """One classical Runge-Kutta step of eq. (1), inputs held over the step, UAV by UAV
+    (the UAVs do not interact: the same arithmetic as on whole (N, 12) arrays, without
+    the temporaries)."""
+    ji, jm = _mat9_of(j_inv), _inertia(p)
+    k = np.empty((4, 12))
+    xs = np.empty((3, 12))                  # the stage states
+    out = np.empty(x.shape)
+    h = 0.5 * dt
+    for i in range(x.shape[0]):
+        _xdot_row(p, ji, jm, x, i, i, thrust, surfaces, d_v, d_w, k, 0)
+        for j in range(12):
+            xs[0, j] = x[i, j] + h * k[0, j]
+        _xdot_row(p, ji, jm, xs, 0, i, thrust, surfaces, d_v, d_w, k, 1)
+        for j in range(12):
+            xs[1, j] = x[i, j] + h * k[1, j]
+        _xdot_row(p, ji, jm, xs, 1, i, thrust, surfaces, d_v, d_w, k, 2)
+        for j in range(12):
+            xs[2, j] = x[i, j] + dt * k[2, j]
+        _xdot_row(p, ji, jm, xs, 2, i, thrust, surfaces, d_v, d_w, k, 3)
+        for j in range(12):
+            out[i, j] = x[i, j] + (dt / 6.0) * (k[0, j] + 2.0 * k[1, j] + 2.0 * k[2, j] + k[3, j])
+    return out
 
 
 @kernel
