@@ -8,8 +8,10 @@ input properties (thrust, surfaces, d_v, d_w) and reads the 15 state properties 
 every UAV at every step, and does nothing else. The inputs it writes are those the
 closed-loop JSBSim run held (replayed from its log), so F flies the same trajectory.
 
-"Run" is everything that grows with the run: run_closed_loop (plant reset, law,
-triggers, monitor, recording, plant steps) plus writing log.csv and events.csv.
+"Run" is everything that grows with the run: runner.fly, i.e. run_closed_loop (plant
+reset, law, triggers, monitor, recording, plant steps) writing log.csv while it runs
+and events.csv at the end. Logging's share is that against the same loop recording in
+memory only.
 Start-up (imports, scenario, runner.build, the JSBSim model load, the compiled
 kernels loaded from numba's cache) is measured in a fresh process.
 
@@ -37,7 +39,6 @@ import numpy as np  # noqa: E402
 from benchmarks.scenarios import PAPER, paper, ring_team  # noqa: E402
 from ptetc_fdm import runner  # noqa: E402
 from ptetc_fdm.plants import make_plant  # noqa: E402
-from ptetc_fdm.record import write_table_csv  # noqa: E402
 from ptetc_fdm.simulate import ArrayRecorder, run_closed_loop  # noqa: E402
 
 TARGETS = {
@@ -49,27 +50,28 @@ TARGETS = {
 }
 
 
-def _fly(setup, plant):
+def loop_only(setup, plant):
+    """(s, recorder): run_closed_loop recording in memory, no files."""
     scen = setup.scenario
     rec = ArrayRecorder(setup.grid.shape[0], scen.n_uav)
+    t0 = time.perf_counter()
     res = run_closed_loop(plant, setup.controller, setup.thrust_trigger, setup.surface_trigger,
                           setup.grid, scen.initial_states(), setup.disturbances, setup.bands,
                           recorder=rec, stop_on_band_exit=scen.stop_on_band_exit)
-    return res, rec
-
-
-def timed_run(setup, plant, out: Path):
-    """(closed loop s, logging s, recorder): the run and then its two CSV files."""
-    t0 = time.perf_counter()
-    res, rec = _fly(setup, plant)
-    t1 = time.perf_counter()
-    header, table = runner.log_table(setup, rec, setup.scenario.log_every)
-    write_table_csv(out / "log.csv", header, table, int_columns=(1,))
-    runner.write_events(out / "events.csv", rec)
-    t2 = time.perf_counter()
+    elapsed = time.perf_counter() - t0
     if res.stopped:
         raise SystemExit(f"bench: the run stopped early: {res.stopped}")
-    return t1 - t0, t2 - t1, rec
+    return elapsed, rec
+
+
+def logged_run(setup, plant, out: Path) -> float:
+    """s of runner.fly: the closed loop writing log.csv (while it runs) and events.csv."""
+    t0 = time.perf_counter()
+    _, stop = runner.fly(setup, plant, out)
+    elapsed = time.perf_counter() - t0
+    if stop is not None:
+        raise SystemExit(f"bench: the run stopped early: {stop}")
+    return elapsed
 
 
 def floor_f(plant, rec, x0, dist) -> float:
@@ -131,20 +133,12 @@ _STARTUP = r"""
 import time, sys
 t0 = time.perf_counter()
 sys.path.insert(0, {root!r})
-from pathlib import Path
 from ptetc_fdm import runner, scenario
 from ptetc_fdm.plants import make_plant
-from ptetc_fdm.record import write_table_csv
-from ptetc_fdm.simulate import ArrayRecorder, run_closed_loop
-scen = scenario.load({paper!r})
+scen = scenario.load({paper!r}).with_changes(duration_s=0.001)
 setup = runner.build(scen, plant={plant!r})
 plant = make_plant(setup.plant_kind, setup.params, scen.n_uav, scen.dt_s, setup.environment, scen.aircraft)
-rec = ArrayRecorder(setup.grid.shape[0], scen.n_uav)
-run_closed_loop(plant, setup.controller, setup.thrust_trigger, setup.surface_trigger, setup.grid[:1],
-                scen.initial_states(), tuple(d[:1] for d in setup.disturbances), setup.bands, recorder=rec)
-header, table = runner.log_table(setup, rec, 1)
-write_table_csv(Path({out!r}) / "log.csv", header, table, int_columns=(1,))
-runner.write_events(Path({out!r}) / "events.csv", rec)
+runner.fly(setup, plant, {out!r})
 print(time.perf_counter() - t0)
 """
 
@@ -180,31 +174,36 @@ def main(argv=None) -> int:
     # warm-up: compiled kernels loaded (or compiled, once) before anything is timed
     for kind in ("jsbsim", "analytic"):
         short = runner.build(paper(0.05), plant=kind)
-        timed_run(short, make_plant(kind, short.params, 3, scen.dt_s, short.environment), tmp / kind)
+        logged_run(short, make_plant(kind, short.params, 3, scen.dt_s, short.environment), tmp / kind)
 
-    t = {k: np.inf for k in ("F", "plant.step", "jsb loop", "jsb log", "ana loop", "ana log")}
+    t = {k: np.inf for k in ("F", "plant.step", "jsb loop", "jsb run", "ana loop", "ana run")}
+
+    def best(key, value):
+        t[key] = min(t[key], value)
+
     for r in range(args.repeat):
         plant = make_plant("jsbsim", jsb.params, 3, scen.dt_s, jsb.environment, scen.aircraft)
-        loop, log, rec = timed_run(jsb, plant, tmp / "jsbsim")
-        t["jsb loop"], t["jsb log"] = min(t["jsb loop"], loop), min(t["jsb log"], log)
-        t["F"] = min(t["F"], floor_f(plant, rec, x0, jsb.disturbances))
-        t["plant.step"] = min(t["plant.step"], plant_steps(plant, rec, x0, jsb.disturbances))
+        loop, rec = loop_only(jsb, plant)
+        best("jsb loop", loop)
+        best("F", floor_f(plant, rec, x0, jsb.disturbances))
+        best("plant.step", plant_steps(plant, rec, x0, jsb.disturbances))
         plant.close()
-        loop, log, _ = timed_run(ana, make_plant("analytic", ana.params, 3, scen.dt_s), tmp / "analytic")
-        t["ana loop"], t["ana log"] = min(t["ana loop"], loop), min(t["ana log"], log)
-        print(f"  repeat {r + 1}: F {t['F']:.2f} s, JSBSim run {t['jsb loop'] + t['jsb log']:.2f} s, "
-              f"analytic run {t['ana loop'] + t['ana log']:.2f} s", flush=True)
+        plant = make_plant("jsbsim", jsb.params, 3, scen.dt_s, jsb.environment, scen.aircraft)
+        best("jsb run", logged_run(jsb, plant, tmp / "jsbsim"))
+        plant.close()
+        best("ana loop", loop_only(ana, make_plant("analytic", ana.params, 3, scen.dt_s))[0])
+        best("ana run", logged_run(ana, make_plant("analytic", ana.params, 3, scen.dt_s), tmp / "analytic"))
+        print(f"  repeat {r + 1}: F {t['F']:.2f} s, JSBSim run {t['jsb run']:.2f} s, "
+              f"analytic run {t['ana run']:.2f} s", flush=True)
     scal = scaling((3, 10, 30, 100), 1.0 if args.quick else 2.0, max(args.repeat, 5))
     st = (np.nan, np.nan) if args.no_startup else startup("jsbsim", tmp / "startup", args.repeat)
 
     F = t["F"]
-    jsb_run = t["jsb loop"] + t["jsb log"]
-    ana_run = t["ana loop"] + t["ana log"]
     got = {
-        "jsbsim_run / F": jsb_run / F,
-        "analytic_run / F": ana_run / F,
+        "jsbsim_run / F": t["jsb run"] / F,
+        "analytic_run / F": t["ana run"] / F,
         "per-UAV-step cost N=100 / N=3": scal[100] / scal[3],
-        "logging / JSBSim run": t["jsb log"] / t["jsb loop"],
+        "logging / JSBSim run": t["jsb run"] / t["jsb loop"] - 1.0,
         "start-up (s)": st[0],
     }
     us = 1e6 / n_steps
@@ -217,13 +216,10 @@ def main(argv=None) -> int:
     print()
     print(f"  F (bare FDM loop, 4 substeps, property I/O)  {F:7.2f} s  {F * us:7.1f} us/step")
     print(f"    JSBSimPlant.step on the same inputs        {t['plant.step']:7.2f} s  {t['plant.step'] * us:7.1f} us/step")
-    print(f"  JSBSim run: closed loop                      {t['jsb loop']:7.2f} s  {t['jsb loop'] * us:7.1f} us/step")
-    print(f"              writing log.csv, events.csv      {t['jsb log']:7.2f} s")
-    print(f"              total                            {jsb_run:7.2f} s  = {got['jsbsim_run / F']:.2f} F")
-    print(f"  analytic run: closed loop                    {t['ana loop']:7.2f} s  {t['ana loop'] * us:7.1f} us/step")
-    print(f"                writing log.csv, events.csv    {t['ana log']:7.2f} s  "
-          f"(+{t['ana log'] / t['ana loop']:.0%} of its loop)")
-    print(f"                total                          {ana_run:7.2f} s  = {got['analytic_run / F']:.2f} F")
+    print(f"  JSBSim run: closed loop, logs in memory      {t['jsb loop']:7.2f} s  {t['jsb loop'] * us:7.1f} us/step")
+    print(f"              with log.csv and events.csv      {t['jsb run']:7.2f} s  = {got['jsbsim_run / F']:.2f} F")
+    print(f"  analytic run: closed loop, logs in memory    {t['ana loop']:7.2f} s  {t['ana loop'] * us:7.1f} us/step")
+    print(f"                with log.csv and events.csv    {t['ana run']:7.2f} s  = {got['analytic_run / F']:.2f} F")
     print("  scaling, analytic plant, ring topology, closed loop (no CSV):")
     for n, c in scal.items():
         print(f"    N = {n:3d}: {c * 1e6:6.2f} us per UAV-step  ({c * n * 1e6:7.1f} us per step)")

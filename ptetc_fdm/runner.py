@@ -21,7 +21,7 @@ from ptetc_fdm.control.rbf import grid_net
 from ptetc_fdm.control.triggers import TriggerSpec, make_trigger
 from ptetc_fdm.errors import ConfigError, SimulationStopped
 from ptetc_fdm.plants import OBS_NAMES, make_plant
-from ptetc_fdm.record import MAX_VALUE_BYTES, format_events, write_table_csv
+from ptetc_fdm.record import MAX_VALUE_BYTES, StreamingTableCSV, format_events
 from ptetc_fdm.references import AttitudeReference, SpeedReference, signal
 from ptetc_fdm.scenario import DEG, Scenario
 from ptetc_fdm.simulate import ArrayRecorder, run_closed_loop
@@ -171,12 +171,19 @@ def _build_baseline(scenario: Scenario, params, top, refs, thrust_tr, surf_tr):
         raise _config_error(scenario, "controller.baseline", err) from None
 
 
-def log_table(setup: Setup, rec: ArrayRecorder, every: int):
+LOG_HEADER = ("t_s", "uav") + OBS_NAMES + REF_COLUMNS + BAND_COLUMNS + HELD_COLUMNS + P.SIGNAL_NAMES
+#: Steps per block of log.csv written while the run goes on.
+LOG_BLOCK_STEPS = 2000
+
+
+def log_table(setup: Setup, rec: ArrayRecorder, every: int, start: int = 0, stop: int | None = None):
     """Header and rows (one per logged step and UAV) of log.csv: every ``every``-th step
-    (events.csv keeps every event whatever ``every`` is)."""
-    rows = slice(0, rec.n, every)
-    m, n = len(range(rec.n)[rows]), setup.scenario.n_uav
-    header = ("t_s", "uav") + OBS_NAMES + REF_COLUMNS + BAND_COLUMNS + HELD_COLUMNS + P.SIGNAL_NAMES
+    (events.csv keeps every event whatever ``every`` is), of steps start..stop-1 (default:
+    all recorded)."""
+    stop = rec.n if stop is None else stop
+    rows = slice(-(-start // every) * every, stop, every)
+    m, n = len(range(stop)[rows]), setup.scenario.n_uav
+    header = LOG_HEADER
     out = np.empty((m, n, len(header)))                 # filled block by block, no temporaries
     r, b = setup.refs, setup.bands
     out[:, :, 0] = rec.t[rows][:, None]
@@ -231,6 +238,44 @@ def _write_events_python(path: Path, rec: ArrayRecorder) -> None:
     path.write_text("\n".join(lines) + "\n")
 
 
+def fly(setup: Setup, plant, out: Path, on_step=None):
+    """The closed loop on ``plant`` with its logs: log.csv is written while the run goes
+    on (a block every LOG_BLOCK_STEPS steps, on a background thread), the rest of it and
+    events.csv when the run ends, however it ends. Returns (recorder, the
+    SimulationStopped or None); ``on_step(k)`` is called after every step k."""
+    scen = setup.scenario
+    out = Path(out)
+    rec = ArrayRecorder(setup.grid.shape[0], scen.n_uav)
+    done = 0
+
+    def block(stop):
+        return lambda start=done: log_table(setup, rec, scen.log_every, start, stop)[1]
+
+    def step_done(k, *_):
+        nonlocal done
+        if k + 1 - done >= LOG_BLOCK_STEPS:
+            log.write(block(k + 1))
+            done = k + 1
+        if on_step is not None:
+            on_step(k)
+
+    stop = None
+    with StreamingTableCSV(out / "log.csv", LOG_HEADER, int_columns=(1,)) as log:
+        try:
+            run_closed_loop(plant, setup.controller, setup.thrust_trigger, setup.surface_trigger,
+                            setup.grid, scen.initial_states(), setup.disturbances, setup.bands,
+                            recorder=rec, on_step=step_done,
+                            stop_on_band_exit=scen.stop_on_band_exit)
+        except SimulationStopped as exc:
+            stop = exc
+        except KeyboardInterrupt:
+            stop = SimulationStopped(f"interrupted at t = {rec.t[rec.n - 1]:.3f} s" if rec.n else "interrupted")
+        finally:
+            log.write(block(rec.n))
+            write_events(out / "events.csv", rec)
+    return rec, stop
+
+
 def run(setup: Setup, out: Path, progress: bool = False) -> dict:
     """Fly the closed loop and write the run directory; re-raises a stop after writing."""
     scen = setup.scenario
@@ -238,24 +283,14 @@ def run(setup: Setup, out: Path, progress: bool = False) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     plant = make_plant(setup.plant_kind, setup.params, scen.n_uav, scen.dt_s,
                        setup.environment, scen.aircraft)
-    rec = ArrayRecorder(setup.grid.shape[0], scen.n_uav)
     bar, on_step = _progress(setup.grid.shape[0]) if progress else (None, None)
     stop = None
     try:
-        run_closed_loop(plant, setup.controller, setup.thrust_trigger, setup.surface_trigger,
-                        setup.grid, scen.initial_states(), setup.disturbances, setup.bands,
-                        recorder=rec, on_step=on_step, stop_on_band_exit=scen.stop_on_band_exit)
-    except SimulationStopped as exc:
-        stop = exc
-    except KeyboardInterrupt:
-        stop = SimulationStopped(f"interrupted at t = {rec.t[rec.n - 1]:.3f} s" if rec.n else "interrupted")
+        _, stop = fly(setup, plant, out, on_step)
     finally:
         plant.close()
         if bar is not None:
             bar.close()
-        header, table = log_table(setup, rec, scen.log_every)
-        write_table_csv(out / "log.csv", header, table, int_columns=(1,))
-        write_events(out / "events.csv", rec)
         (out / "meta.json").write_text(json.dumps(_meta(setup, stop), indent=2) + "\n")
     summary = write_summary(out)
     from ptetc_fdm.plots import plot_run_dir
@@ -295,7 +330,7 @@ def _progress(total: int):
         return None, None
     bar = tqdm(total=total, unit="step", unit_scale=True, mininterval=0.5)
 
-    def on_step(k, *_):
+    def on_step(k):
         if k % 1000 == 999:
             bar.update(1000)
     return bar, on_step
