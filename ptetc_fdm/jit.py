@@ -94,8 +94,10 @@ def kernel(func=None, *, inline: bool = False):
     ``error_model="numpy"``: a float division by zero gives inf or nan, as the
     same expression on numpy arrays does, instead of raising. ``inline=True``
     (``@kernel(inline=True)``): compiled kernels calling it get its body inlined
-    (numba's inline="always"), for small per-UAV helpers that take arrays: a call
-    that passes arrays costs ~50-100 ns of reference counting otherwise.
+    (numba's inline="always"), for small helpers that take arrays. Inlined or not,
+    every array a helper takes may cost two atomic reference-count updates per call
+    where numba cannot prune them (in loops): keep such helpers out of per-UAV loops
+    (docs/performance.md).
     """
     def compile(f):
         return numba.njit(cache=True, nogil=True, error_model="numpy",
