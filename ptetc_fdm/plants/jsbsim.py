@@ -332,12 +332,7 @@ class JSBSimPlant(Plant):
         for run, s, t, (a, e, r), (vx, vy, vz), (wx, wy, wz) in zip(
                 self._run, self._set,
                 thrust.tolist(), surfaces.tolist(), d_v.tolist(), d_w.tolist()):
-            for _ in pre:
-                run()
-            s[0](t); s[1](a); s[2](e); s[3](r)
-            s[4](vx); s[5](vy); s[6](vz)
-            s[7](wx); s[8](wy); s[9](wz)
-            run()
+            _frame(run, s, pre, t, a, e, r, vx, vy, vz, wx, wy, wz)
         return self._read_observation()
 
     def _observe(self, flat: list) -> np.ndarray:
@@ -375,12 +370,7 @@ class JSBSimPlant(Plant):
             wx, wy, wz = wl[i]
             k = restart[i]
             if k >= n_seq:          # no restart under way: the plain substeps
-                for _ in pre:
-                    run()
-                s[0](t); s[1](a); s[2](e); s[3](r)
-                s[4](vx); s[5](vy); s[6](vz)
-                s[7](wx); s[8](wy); s[9](wz)
-                run()
+                _frame(run, s, pre, t, a, e, r, vx, vy, vz, wx, wy, wz)
             else:
                 set_rot, set_trans = self._rate_set[i]
                 for j in range(last_pre + 1):
@@ -403,6 +393,18 @@ class JSBSimPlant(Plant):
         self._set, self._get, self._run, self._nodes = [], [], [], []
         self._rate_set, self._all_gets = [], []
         self.fdms = []
+
+
+def _frame(run, s, pre, t, a, e, r, vx, vy, vz, wx, wy, wz):
+    """One step of one FDM: the frames ``pre``, then the inputs (thrust, surfaces, d_v,
+    d_w, through the setters s) written before the last frame (run() first propagates
+    with the previous derivatives, so they act over the whole next step; docs/jsbsim.md)."""
+    for _ in pre:
+        run()
+    s[0](t); s[1](a); s[2](e); s[3](r)
+    s[4](vx); s[5](vy); s[6](vz)
+    s[7](wx); s[8](wy); s[9](wz)
+    run()
 
 
 @kernel
