@@ -183,8 +183,7 @@ def log_table(setup: Setup, rec: ArrayRecorder, every: int, start: int = 0, stop
     stop = rec.n if stop is None else stop
     rows = slice(-(-start // every) * every, stop, every)
     m, n = len(range(stop)[rows]), setup.scenario.n_uav
-    header = LOG_HEADER
-    out = np.empty((m, n, len(header)))                 # filled block by block, no temporaries
+    out = np.empty((m, n, len(LOG_HEADER)))                 # filled block by block, no temporaries
     r, b = setup.refs, setup.bands
     out[:, :, 0] = rec.t[rows][:, None]
     out[:, :, 1] = np.arange(1, n + 1)
@@ -202,7 +201,7 @@ def log_table(setup: Setup, rec: ArrayRecorder, every: int, start: int = 0, stop
     out[:, :, c + 1:c + 4] = rec.surf_held[rows]
     c += 4
     out[:, :, c:] = rec.signals[rows]
-    return header, out.reshape(m * n, len(header))
+    return LOG_HEADER, out.reshape(m * n, len(LOG_HEADER))
 
 
 def write_events(path: Path, rec: ArrayRecorder) -> None:
@@ -248,13 +247,13 @@ def fly(setup: Setup, plant, out: Path, on_step=None):
     rec = ArrayRecorder(setup.grid.shape[0], scen.n_uav)
     done = 0
 
-    def block(stop):
-        return lambda start=done: log_table(setup, rec, scen.log_every, start, stop)[1]
+    def block(start, stop):
+        return lambda: log_table(setup, rec, scen.log_every, start, stop)[1]
 
     def step_done(k, *_):
         nonlocal done
         if k + 1 - done >= LOG_BLOCK_STEPS:
-            log.write(block(k + 1))
+            log.write(block(done, k + 1))
             done = k + 1
         if on_step is not None:
             on_step(k)
@@ -271,7 +270,7 @@ def fly(setup: Setup, plant, out: Path, on_step=None):
         except KeyboardInterrupt:
             stop = SimulationStopped(f"interrupted at t = {rec.t[rec.n - 1]:.3f} s" if rec.n else "interrupted")
         finally:
-            log.write(block(rec.n))
+            log.write(block(done, rec.n))
             write_events(out / "events.csv", rec)
     return rec, stop
 
@@ -287,6 +286,9 @@ def run(setup: Setup, out: Path, progress: bool = False) -> dict:
     stop = None
     try:
         _, stop = fly(setup, plant, out, on_step)
+    except BaseException as exc:        # meta.json says what ended the run
+        stop = exc
+        raise
     finally:
         plant.close()
         if bar is not None:

@@ -80,6 +80,36 @@ def test_band_exit_stops_with_one_line_and_keeps_the_log(tmp_path, capsys):
     assert (out / "figures" / "states_bands.png").is_file()
 
 
+def test_a_plant_failure_keeps_the_logs_written_so_far(tmp_path, monkeypatch):
+    """A plant that fails at step 2500 (after one block of log.csv went to the writer
+    thread): the error propagates, and log.csv holds every step before it, events.csv
+    every event, meta.json the reason."""
+    real_make_plant = runner.make_plant
+
+    def failing_plant(*args, **kw):
+        plant = real_make_plant(*args, **kw)
+        step, count = plant.step, [0]
+
+        def fail_later(*a):
+            count[0] += 1
+            if count[0] == 2500:
+                raise RuntimeError("the FDM crashed")
+            return step(*a)
+        plant.step = fail_later
+        return plant
+
+    monkeypatch.setattr(runner, "make_plant", failing_plant)
+    setup = runner.build(scenario.load(variant(tmp_path, duration_s=3.0, plant="analytic")))
+    with pytest.raises(RuntimeError, match="the FDM crashed"):
+        runner.run(setup, tmp_path / "r")
+    log = pd.read_csv(tmp_path / "r" / "log.csv")
+    assert len(log) == 2500 * 3 and log["t_s"].max() == pytest.approx(2.499)
+    events = pd.read_csv(tmp_path / "r" / "events.csv")
+    assert 0 < len(events) and events["t_s"].max() <= 2.499 + 1e-12
+    meta = json.loads((tmp_path / "r" / "meta.json").read_text())
+    assert not meta["completed"] and "the FDM crashed" in meta["stop_reason"]
+
+
 def test_open_loop_scenario_cannot_run_closed_loop(tmp_path):
     with pytest.raises(ConfigError) as info:
         runner.build(scenario.load("scenarios/crosscheck.yaml"))
