@@ -213,6 +213,12 @@ def _inertia(p: AircraftParams):
 
 
 @kernel(inline=True)
+def _mat9(a):
+    """A (3, 3) array as a row-by-row 9-tuple."""
+    return (a[0, 0], a[0, 1], a[0, 2], a[1, 0], a[1, 1], a[1, 2], a[2, 0], a[2, 1], a[2, 2])
+
+
+@kernel(inline=True)
 def _store3x3(out, i, m):
     """out[i] = m (a row-by-row tuple)."""
     for a in range(3):
@@ -429,13 +435,7 @@ def state_derivative(p: AircraftParams, j_inv: np.ndarray, x: np.ndarray, thrust
     """Eq. (1): time derivative of the (N, 12) state for thrust (N,), surfaces (N, 3),
     disturbances d_v (N, 3) in m/s^2 and d_w (N, 3) in rad/s^2."""
     xdot = np.empty(x.shape)
-    ji, jm = _mat9_of(j_inv), _inertia(p)
+    ji, jm = _mat9(j_inv), _inertia(p)
     for i in range(x.shape[0]):
         _xdot_row(p, ji, jm, x, i, i, thrust, surfaces, d_v, d_w, xdot, i)
     return xdot
-
-
-@kernel(inline=True)
-def _mat9_of(a):
-    """A (3, 3) array as a row-by-row 9-tuple."""
-    return (a[0, 0], a[0, 1], a[0, 2], a[1, 0], a[1, 1], a[1, 2], a[2, 0], a[2, 1], a[2, 2])

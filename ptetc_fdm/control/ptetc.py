@@ -35,7 +35,7 @@ from ptetc_fdm.control.transform import band_margin, transition
 from ptetc_fdm.jit import kernel
 from ptetc_fdm.model import (_aero_force, _aero_force_r3t, _aero_moment, _control_matrix,
                              _cross, _gravity_body, _mtv, _mv, _r1, _r2, _r2_cs, _r2_inv,
-                             _r2_inv_cs, _r3t_from_velocity, _store3x3,
+                             _mat9, _r2_inv_cs, _r3t_from_velocity, _store3x3,
                              aero_force, aero_moment, body_to_ned, control_matrix, cross,
                              euler_rate_matrix, euler_rate_matrix_inv, inertia, matTvec, matvec,
                              params_array, params_from_array)
@@ -201,12 +201,6 @@ def _mm_t(m, a):
             m[3] * a[2] + m[4] * a[5] + m[5] * a[8],
             m[6] * a[0] + m[7] * a[3] + m[8] * a[6], m[6] * a[1] + m[7] * a[4] + m[8] * a[7],
             m[6] * a[2] + m[7] * a[5] + m[8] * a[8])
-
-
-@kernel(inline=True)
-def _mat9(a):
-    """A (3, 3) array as a 9-tuple."""
-    return (a[0, 0], a[0, 1], a[0, 2], a[1, 0], a[1, 1], a[1, 2], a[2, 0], a[2, 1], a[2, 2])
 
 
 @kernel

@@ -6,7 +6,7 @@ import numpy as np
 
 from ptetc_fdm.aircraft import AircraftParams
 from ptetc_fdm.jit import kernel
-from ptetc_fdm.model import (_air, _inertia, _mat9_of, _xdot_row, inertia, params_array,
+from ptetc_fdm.model import (_air, _inertia, _mat9, _xdot_row, inertia, params_array,
                              params_from_array)
 from ptetc_fdm.plants.base import Plant, observe
 
@@ -16,7 +16,7 @@ def rk4_step(p: AircraftParams, j_inv, x, dt, thrust, surfaces, d_v, d_w):
     """One classical Runge-Kutta step of eq. (1), inputs held over the step, UAV by UAV
     (the UAVs do not interact: the same arithmetic as on whole (N, 12) arrays, without
     the temporaries)."""
-    ji, jm = _mat9_of(j_inv), _inertia(p)
+    ji, jm = _mat9(j_inv), _inertia(p)
     k = np.empty((4, 12))
     xs = np.empty((3, 12))                  # the stage states
     out = np.empty(x.shape)
