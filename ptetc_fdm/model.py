@@ -156,7 +156,7 @@ def _air(u, v, w):
 
 @kernel
 def _rate_factors(p: AircraftParams, speed):
-    """rate_factors for one speed."""
+    """Multipliers of p, r and of q in the rate terms: 1 (Table 1 units) or b/2V, cbar/2V."""
     if p.nondim_rates > 0.5:
         return p.b / (2.0 * speed), p.cbar / (2.0 * speed)
     return 1.0, 1.0
@@ -164,7 +164,7 @@ def _rate_factors(p: AircraftParams, speed):
 
 @kernel
 def _moment_coefficients(p: AircraftParams, speed, alpha, beta, rp, rq, rr):
-    """aero_moment_coefficients for one UAV."""
+    """C_l, C_m, C_n of eq. (8) for one UAV, without the control part (that is C delta, eq. 5)."""
     f_lat, f_lon = _rate_factors(p, speed)
     pr, qr, rr = rp * f_lat, rq * f_lon, rr * f_lat
     c_l = p.Cl0 + p.Clbeta * beta + p.Clp * pr + p.Clr * rr
@@ -258,32 +258,12 @@ def euler_rate_matrix_inv(att: np.ndarray) -> np.ndarray:
 
 
 @kernel
-def wind_to_body(alpha: np.ndarray, beta: np.ndarray) -> np.ndarray:
-    """R3(alpha, beta)^T of eq. (6): wind-axes vectors to body axes, shape (N, 3, 3)."""
-    n = alpha.shape[0]
-    r = np.empty((n, 3, 3))
-    for i in range(n):
-        _store3x3(r, i, _r3t(alpha[i], beta[i]))
-    return r
-
-
-@kernel
 def matvec(a: np.ndarray, x: np.ndarray) -> np.ndarray:
     """Batched a @ x for a (N, 3, 3) and x (N, 3)."""
     y = np.empty(x.shape)
     for i in range(x.shape[0]):
         for k in range(3):
             y[i, k] = a[i, k, 0] * x[i, 0] + a[i, k, 1] * x[i, 1] + a[i, k, 2] * x[i, 2]
-    return y
-
-
-@kernel
-def const_matvec(a: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """a @ x[i] for one (3, 3) matrix a and x (N, 3)."""
-    y = np.empty(x.shape)
-    for i in range(x.shape[0]):
-        for k in range(3):
-            y[i, k] = a[k, 0] * x[i, 0] + a[k, 1] * x[i, 1] + a[k, 2] * x[i, 2]
     return y
 
 
@@ -334,15 +314,6 @@ def dynamic_pressure(p: AircraftParams, speed):
 
 
 @kernel
-def rate_factors(p: AircraftParams, speed: np.ndarray):
-    """Multipliers of p, r and of q in the rate terms: 1 (Table 1 units) or b/2V, cbar/2V."""
-    if p.nondim_rates > 0.5:
-        return p.b / (2.0 * speed), p.cbar / (2.0 * speed)
-    one = np.ones_like(speed)
-    return one, one
-
-
-@kernel
 def aero_force_coefficients(p: AircraftParams, alpha, beta):
     """C_D, C_Y, C_L of eq. (6) from Table 1: CD0, CYbeta beta, CL0 + CLalpha alpha
     (elementwise: numbers or arrays)."""
@@ -350,17 +321,6 @@ def aero_force_coefficients(p: AircraftParams, alpha, beta):
     cy = p.CYbeta * beta
     cl = p.CL0 + p.CLalpha * alpha
     return cd, cy, cl
-
-
-@kernel
-def aero_moment_coefficients(p: AircraftParams, speed, alpha, beta, rates):
-    """C_l, C_m, C_n of eq. (8) without the control part (that is C delta, eq. 5)."""
-    n = speed.shape[0]
-    c_l, c_m, c_n = np.empty(n), np.empty(n), np.empty(n)
-    for i in range(n):
-        c_l[i], c_m[i], c_n[i] = _moment_coefficients(p, speed[i], alpha[i], beta[i], rates[i, 0],
-                                                      rates[i, 1], rates[i, 2])
-    return c_l, c_m, c_n
 
 
 @kernel

@@ -150,14 +150,6 @@ class ControllerState(NamedTuple):
     steps: np.ndarray      # (1,)   steps taken so far
 
 
-def new_state(n_uav: int, lam_v0: float = 0.0, lam_w0: float = 0.0, g_hat0: float = 0.0):
-    """Zeroed controller state with the given initial adaptive estimates."""
-    return ControllerState(
-        lam_v=np.full(n_uav, float(lam_v0)), lam_w=np.full((n_uav, 3), float(lam_w0)),
-        g_hat=np.full(n_uav, float(g_hat0)), w_d=np.zeros((n_uav, 3)),
-        prev_V=np.zeros(n_uav), prev_att=np.zeros((n_uav, 3)), steps=np.zeros(1, dtype=np.int64))
-
-
 # ---------------------------------------------------------------- small linear algebra
 # One UAV's 3x3 matrices are 9-tuples, row by row (see ptetc_fdm.model); vectors 3-tuples.
 @kernel

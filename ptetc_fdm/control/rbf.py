@@ -119,16 +119,6 @@ def energy_grid_row(z, i, axes, counts, neg_inv_w2):
     return prod
 
 
-@kernel
-def energy_grid(z, axes, counts, widths):
-    """:func:`energy` for a grid network, factorised (:func:`energy_grid_row`)."""
-    k = -1.0 / (widths * widths)
-    out = np.empty(z.shape[0])
-    for i in range(z.shape[0]):
-        out[i] = energy_grid_row(z, i, axes, counts, k)
-    return out
-
-
 @kernel(inline=True)
 def net_energy_row(z, i, net):
     """h^T h of row i for the network ``net`` = (centres, widths, axes, counts, -1/widths^2)
