@@ -39,7 +39,7 @@ import numpy as np  # noqa: E402
 from benchmarks.scenarios import PAPER, paper, ring_team  # noqa: E402
 from ptetc_fdm import runner  # noqa: E402
 from ptetc_fdm.plants import make_plant  # noqa: E402
-from ptetc_fdm.simulate import ArrayRecorder, run_closed_loop  # noqa: E402
+from ptetc_fdm.sim.loop import ArrayRecorder, run_closed_loop  # noqa: E402
 
 TARGETS = {
     "jsbsim_run / F": 1.5,
@@ -133,7 +133,8 @@ _STARTUP = r"""
 import time, sys
 t0 = time.perf_counter()
 sys.path.insert(0, {root!r})
-from ptetc_fdm import runner, scenario
+from ptetc_fdm.sim import runner
+from ptetc_fdm.scenario import schema as scenario
 from ptetc_fdm.plants import make_plant
 scen = scenario.load({paper!r}).with_changes(duration_s=0.001)
 setup = runner.build(scen, plant={plant!r})

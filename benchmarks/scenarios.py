@@ -4,8 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ptetc_fdm import scenario as sc
-
+from ptetc_fdm.scenario import schema as sc
 ROOT = Path(__file__).resolve().parent.parent
 PAPER = ROOT / "scenarios" / "paper.yaml"
 
@@ -19,7 +18,7 @@ def paper(duration_s: float | None = None, **changes) -> sc.Scenario:
 
 
 def ring_team(n: int, duration_s: float, **changes) -> sc.Scenario:
-    """The paper scenario with n UAVs on a ring (ptetc_fdm.topology.ring), every UAV
+    """The paper scenario with n UAVs on a ring (ptetc_fdm.scenario.topology.ring), every UAV
     seeing the reference; UAV i takes the Table 2 start, bands, gains and disturbances of
     paper UAV ((i - 1) mod 3) + 1, shifted 60 m north per group of three."""
     base = sc.load(PAPER)

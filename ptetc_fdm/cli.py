@@ -10,13 +10,13 @@ from ptetc_fdm.errors import ConfigError, SimulationStopped
 
 
 def _crosscheck(args) -> int:
-    from ptetc_fdm import scenario as sc
-    from ptetc_fdm.crosscheck import crosscheck, format_table
+    from ptetc_fdm.scenario import schema as sc
+    from ptetc_fdm.studies.crosscheck import crosscheck, format_table
 
     scen = sc.load(args.scenario)
     out = Path(args.out) if args.out else Path("runs") / f"{scen.name}-crosscheck"
     if args.attribute:
-        from ptetc_fdm.crosscheck import attribute, format_attribution
+        from ptetc_fdm.studies.crosscheck import attribute, format_attribution
 
         print(format_attribution(attribute(scen, out)))
         print(f"wrote {out}/attribution.json")
@@ -28,9 +28,9 @@ def _crosscheck(args) -> int:
 
 
 def _run(args) -> int:
-    from ptetc_fdm import runner
-    from ptetc_fdm import scenario as sc
-    from ptetc_fdm.analysis import format_summary
+    from ptetc_fdm.sim import runner
+    from ptetc_fdm.scenario import schema as sc
+    from ptetc_fdm.analysis.summary import format_summary
 
     scen = sc.load(args.scenario)
     setup = runner.build(scen, plant=args.plant, trigger=args.trigger, environment=args.environment,
@@ -49,7 +49,7 @@ def _run(args) -> int:
 def _analyze(args) -> int:
     import json
 
-    from ptetc_fdm.analysis import compare_with_file, format_summary, run_dir, summarize
+    from ptetc_fdm.analysis.summary import compare_with_file, format_summary, run_dir, summarize
 
     path = Path(args.run)
     if not path.exists():
@@ -75,8 +75,8 @@ def _analyze(args) -> int:
 
 
 def _plot(args) -> int:
-    from ptetc_fdm.analysis import run_dir
-    from ptetc_fdm.plots import plot_runs
+    from ptetc_fdm.analysis.summary import run_dir
+    from ptetc_fdm.analysis.plots import plot_runs
 
     dirs = [run_dir(Path(r)) for r in args.runs]
     for d in dirs:
@@ -97,8 +97,8 @@ def _plot(args) -> int:
 
 
 def _compare(args) -> int:
-    from ptetc_fdm import scenario as sc
-    from ptetc_fdm.compare import PLANTS, REPORT_FILE, compare, format_claims
+    from ptetc_fdm.scenario import schema as sc
+    from ptetc_fdm.studies.compare import PLANTS, REPORT_FILE, compare, format_claims
 
     scen = sc.load(args.scenario)
     if scen.controller is None:
@@ -121,8 +121,7 @@ def _compare(args) -> int:
 
 
 def _validate(args) -> int:
-    from ptetc_fdm import scenario as sc
-
+    from ptetc_fdm.scenario import schema as sc
     scen = sc.load(args.scenario)
     print(f"{args.scenario}: OK ({scen.n_uav} UAVs, {scen.n_steps} steps of {scen.dt_s} s)")
     return 0

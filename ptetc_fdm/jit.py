@@ -24,9 +24,9 @@ import numba
 #: Source files (relative to the package) whose kernels call one another, and
 #: the files that define the NamedTuples they take.
 KERNEL_SOURCES = (
-    "jit.py", "aircraft.py", "model.py", "plants/analytic.py", "plants/jsbsim.py",
+    "jit.py", "aircraft/params.py", "aircraft/model.py", "plants/analytic.py", "plants/jsbsim.py",
     "control/gains.py", "control/ptetc.py", "control/triggers.py", "control/transform.py",
-    "control/filters.py", "control/rbf.py", "simulate.py", "record.py",
+    "control/filters.py", "control/rbf.py", "sim/loop.py", "sim/record.py",
 )
 PACKAGE_DIR = os.path.dirname(os.path.abspath(__file__))
 

@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- GENERATED FILE: do not edit by hand (ptetc_fdm.jsbsim_xml.render_doublet_script).
+<!-- GENERATED FILE: do not edit by hand (ptetc_fdm.aircraft.jsbsim_xml.render_doublet_script).
      Run it with the jsbsim front end from the project root at 1000 Hz, see the
      command in <description> and docs/jsbsim.md: without the simulation-rate
      option the front end flies at 120 Hz, where the Table 1 aircraft is

@@ -28,11 +28,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ptetc_fdm import jit, record, runner, scenario
+from ptetc_fdm import jit
+from ptetc_fdm.sim import record
+from ptetc_fdm.sim import runner
+from ptetc_fdm.scenario import schema as scenario
 from ptetc_fdm.control import ptetc as P
 from ptetc_fdm.errors import SimulationStopped
 from ptetc_fdm.plants import make_plant
-from ptetc_fdm.simulate import ArrayRecorder, run_closed_loop
+from ptetc_fdm.sim.loop import ArrayRecorder, run_closed_loop
 
 ROOT = Path(__file__).resolve().parent.parent
 PAPER = ROOT / "scenarios" / "paper.yaml"
@@ -315,10 +318,12 @@ def test_stops_are_the_same_in_both_loops(case):
 _PURE = r"""
 import sys, numpy as np
 sys.path.insert(0, {root!r})
-from ptetc_fdm import jit, runner, scenario
+from ptetc_fdm import jit
+from ptetc_fdm.sim import runner
+from ptetc_fdm.scenario import schema as scenario
 from ptetc_fdm.control import ptetc as P
 from ptetc_fdm.plants import make_plant
-from ptetc_fdm.simulate import ArrayRecorder, run_closed_loop
+from ptetc_fdm.sim.loop import ArrayRecorder, run_closed_loop
 assert not jit.is_compiled(P.kernel_step)
 out = {{}}
 for plant, trigger, seconds in {cases!r}:
@@ -417,7 +422,7 @@ def test_kernel_cache_follows_every_kernel_source(tmp_path, monkeypatch):
         dst.write_bytes((Path(jit.PACKAGE_DIR) / rel).read_bytes())
     monkeypatch.setattr(jit, "PACKAGE_DIR", str(tmp_path))
     before = jit.sources_stamp()
-    (tmp_path / "model.py").write_text((tmp_path / "model.py").read_text() + "\n# edited\n")
+    (tmp_path / "aircraft/model.py").write_text((tmp_path / "aircraft/model.py").read_text() + "\n# edited\n")
     assert jit.sources_stamp() != before
     from numba.core import caching
     assert any(c.__name__ == "ProjectCacheLocator" for c in caching.CacheImpl._locator_classes)

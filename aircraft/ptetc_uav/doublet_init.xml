@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- GENERATED FILE: do not edit by hand (ptetc_fdm.jsbsim_xml.render_init_xml).
+<!-- GENERATED FILE: do not edit by hand (ptetc_fdm.aircraft.jsbsim_xml.render_init_xml).
      Initial state of scripts/ptetc_uav_doublet.xml. -->
 <initialize name="doublet_init">
   <latitude unit="DEG">0</latitude>

@@ -1,14 +1,14 @@
 <?xml version="1.0"?>
 <!--
-  GENERATED FILE: do not edit by hand. Written by ptetc_fdm.jsbsim_xml from
+  GENERATED FILE: do not edit by hand. Written by ptetc_fdm.aircraft.jsbsim_xml from
   aircraft/ptetc_uav/coefficients.yaml (rate_convention per_rad_s).
-  Regenerate with: python -m ptetc_fdm.jsbsim_xml
+  Regenerate with: python -m ptetc_fdm.aircraft.jsbsim_xml
   Units: JSBSim native (ft, ft^2, slug ft^2, lbs), converted from the SI table
   with the exact foot (0.3048 m) and pound-force (4.4482216152605 N).
 -->
 <fdm_config name="ptetc_uav" version="2.0" release="ALPHA">
   <fileheader>
-    <author>ptetc_fdm.jsbsim_xml</author>
+    <author>ptetc_fdm.aircraft.jsbsim_xml</author>
     <description>Table 1 UAV of Han et al., Machines 2025, 13(3), 192: eq. (1) with a commanded body-x thrust, no engine, no FCS, no ground contacts.</description>
   </fileheader>
   <metrics>

@@ -35,13 +35,13 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ptetc_fdm.aircraft import AircraftParams
+from ptetc_fdm.aircraft.params import AircraftParams
 from ptetc_fdm.control.ptetc import (FILTER_INIT_XI, FILTER_INITS, N_SIGNALS, NEIGHBOUR_MODES,
                                      SIG, Graph, ReferenceSamples, Thresholds, check_graph,
                                      consensus_error, consensus_feedforward, consensus_weight,
                                      const_matmul, inv3, neighbour_loop_gain, neighbour_packet,
                                      neighbour_rate_sums, rate_drift, speed_model)
-from ptetc_fdm.model import control_matrix, euler_rate_matrix, euler_rate_matrix_inv, inertia, matTvec, matvec
+from ptetc_fdm.aircraft.model import control_matrix, euler_rate_matrix, euler_rate_matrix_inv, inertia, matTvec, matvec
 
 #: Signal columns this controller leaves NaN (no meaning without the transformation).
 UNUSED_SIGNALS = ("Phi_v_spm", "p_v_s2pm2", "u1_pm", "lam_v",

@@ -27,13 +27,13 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ptetc_fdm.aircraft import AircraftParams
+from ptetc_fdm.aircraft.params import AircraftParams
 from ptetc_fdm.control.filters import filter_rate, sig, sig_pair
 from ptetc_fdm.control.gains import Gains, GainSchedule, LawConstants
 from ptetc_fdm.control.rbf import RBFNet, energy, net_arrays, net_energy
 from ptetc_fdm.control.transform import band_margin, transition
 from ptetc_fdm.jit import kernel
-from ptetc_fdm.model import (_aero_force, _aero_force_r3t, _aero_moment, _control_matrix,
+from ptetc_fdm.aircraft.model import (_aero_force, _aero_force_r3t, _aero_moment, _control_matrix,
                              _cross, _gravity_body, _mtv, _mv, _r1, _r2, _r2_cs, _r2_inv,
                              _mat9, _r2_inv_cs, _r3t_from_velocity, _store3x3,
                              aero_force, aero_moment, body_to_ned, control_matrix, cross,
@@ -151,7 +151,7 @@ class ControllerState(NamedTuple):
 
 
 # ---------------------------------------------------------------- small linear algebra
-# One UAV's 3x3 matrices are 9-tuples, row by row (see ptetc_fdm.model); vectors 3-tuples.
+# One UAV's 3x3 matrices are 9-tuples, row by row (see ptetc_fdm.aircraft.model); vectors 3-tuples.
 @kernel
 def _inv3_t(a):
     """The inverse of a 3x3 tuple (adjugate formula), row by row."""
@@ -414,7 +414,7 @@ def consensus_feedforward(x_d_dot, nb_rate_sum, leader, beta_lead, beta_nb):
 @kernel
 def _speed_model_1(ac: AircraftParams, u, v, w, phi, theta, psi, speed, alpha, beta):
     """speed_model for one UAV: (gain_T, drift). R1^T g needs only roll and pitch, and
-    R3^T comes from the body velocity (ptetc_fdm.model._r3t_from_velocity)."""
+    R3^T comes from the body velocity (ptetc_fdm.aircraft.model._r3t_from_velocity)."""
     g0, g1, g2 = _gravity_body(np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta), ac.g)
     f0, f1, f2 = _aero_force_r3t(ac, speed, alpha, beta,
                                  _r3t_from_velocity(u, v, w, speed, alpha, beta))

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ptetc_fdm.aircraft import AircraftParams
+from ptetc_fdm.aircraft.params import AircraftParams
 from ptetc_fdm.plants.base import OBS_NAMES, Plant, observe
 
 __all__ = ["OBS_NAMES", "Plant", "make_plant", "observe"]

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ptetc_fdm.aircraft import AircraftParams
+from ptetc_fdm.aircraft.params import AircraftParams
 from ptetc_fdm.jit import kernel
-from ptetc_fdm.model import (_air, _inertia, _mat9, _xdot_row, inertia, params_array,
+from ptetc_fdm.aircraft.model import (_air, _inertia, _mat9, _xdot_row, inertia, params_array,
                              params_from_array)
 from ptetc_fdm.plants.base import Plant, observe
 
@@ -52,7 +52,7 @@ def observe_state(x):
 @kernel
 def advance(p_arr, j_inv, x, dt, thrust, surfaces, d_v, d_w):
     """rk4_step and the observation of the new state in one compiled call; the
-    parameters come as :func:`ptetc_fdm.model.params_array` (a NamedTuple argument
+    parameters come as :func:`ptetc_fdm.aircraft.model.params_array` (a NamedTuple argument
     costs microseconds per call to type-check)."""
     x_new = rk4_step(params_from_array(p_arr), j_inv, x, dt, thrust, surfaces, d_v, d_w)
     return x_new, observe_state(x_new)

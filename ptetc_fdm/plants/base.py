@@ -1,7 +1,7 @@
 """The plant interface: what the simulation loop and the controller may rely on.
 
 A plant steps N UAVs at once with a fixed step ``dt``. The observation it
-returns is an (N, 15) array: the 12 states of :mod:`ptetc_fdm.model` (position
+returns is an (N, 15) array: the 12 states of :mod:`ptetc_fdm.aircraft.model` (position
 in NED metres, body velocity, Euler angles, body rates) followed by V, alpha,
 beta. Inputs are thrust (N,) in N, surfaces (N, 3) in rad (aileron, elevator,
 rudder), and the disturbances d_v (N, 3) in m/s^2 and d_w (N, 3) in rad/s^2
@@ -14,7 +14,7 @@ from abc import ABC, abstractmethod
 
 import numpy as np
 
-from ptetc_fdm.model import AIR_NAMES, STATE_NAMES, VEL, air_data
+from ptetc_fdm.aircraft.model import AIR_NAMES, STATE_NAMES, VEL, air_data
 
 OBS_NAMES = STATE_NAMES + AIR_NAMES
 

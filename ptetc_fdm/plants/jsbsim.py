@@ -1,9 +1,9 @@
 """JSBSimPlant: N JSBSim FDMs (one FGFDMExec per UAV) behind the Plant interface.
 
 The aircraft is ``<root>/aircraft/<aircraft>/<aircraft>.xml``, written from the
-coefficient table by :mod:`ptetc_fdm.jsbsim_xml`. Inputs go in through the
+coefficient table by :mod:`ptetc_fdm.aircraft.jsbsim_xml`. Inputs go in through the
 model's ``ptetc/*`` properties (SI), states come back through cached property
-nodes and are converted to SI in the layout of :mod:`ptetc_fdm.model`.
+nodes and are converted to SI in the layout of :mod:`ptetc_fdm.aircraft.model`.
 
 Frame order: JSBSim's ``run()`` first propagates the state with the derivatives
 of the previous frame, then evaluates the models at the new state. An input
@@ -60,10 +60,10 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from ptetc_fdm.aircraft import DEFAULT_AIRCRAFT, PROJECT_ROOT, AircraftParams
+from ptetc_fdm.aircraft.params import DEFAULT_AIRCRAFT, PROJECT_ROOT, AircraftParams
 from ptetc_fdm.errors import ConfigError
 from ptetc_fdm.jit import kernel
-from ptetc_fdm.jsbsim_xml import (
+from ptetc_fdm.aircraft.jsbsim_xml import (
     DV,
     DW,
     KGM3_PER_SLUGFT3,

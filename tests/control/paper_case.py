@@ -16,12 +16,12 @@ import time
 
 import numpy as np
 
-from ptetc_fdm.aircraft import load_params
+from ptetc_fdm.aircraft.params import load_params
 from ptetc_fdm.control import gains as G
 from ptetc_fdm.control import ptetc as P
 from ptetc_fdm.control import rbf, triggers
 from ptetc_fdm.plants.analytic import AnalyticPlant
-from ptetc_fdm.simulate import Disturbances, run_closed_loop, trigger_statistics
+from ptetc_fdm.sim.loop import Disturbances, run_closed_loop, trigger_statistics
 
 DEG = np.pi / 180.0
 
@@ -128,8 +128,8 @@ def complete_graph(n=3):
 
 
 def line_graph():
-    """The project's default (ptetc_fdm.topology.paper_default): line 1-2-3, all see the leader."""
-    from ptetc_fdm.topology import paper_default
+    """The project's default (ptetc_fdm.scenario.topology.paper_default): line 1-2-3, all see the leader."""
+    from ptetc_fdm.scenario.topology import paper_default
     top = paper_default()
     return P.Graph(np.asarray(top.adjacency, float), np.asarray(top.leader, float))
 

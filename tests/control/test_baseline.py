@@ -3,16 +3,16 @@
 import numpy as np
 import pytest
 
-from ptetc_fdm import runner
-from ptetc_fdm import scenario as sc
-from ptetc_fdm.aircraft import load_params
+from ptetc_fdm.sim import runner
+from ptetc_fdm.scenario import schema as sc
+from ptetc_fdm.aircraft.params import load_params
 from ptetc_fdm.control import baseline as BL
 from ptetc_fdm.control import ptetc as P
 from ptetc_fdm.control import triggers
 from ptetc_fdm.errors import ConfigError
-from ptetc_fdm.model import control_matrix, euler_rate_matrix_inv, inertia, state_derivative
+from ptetc_fdm.aircraft.model import control_matrix, euler_rate_matrix_inv, inertia, state_derivative
 from ptetc_fdm.plants.base import observe
-from ptetc_fdm.simulate import run_closed_loop
+from ptetc_fdm.sim.loop import run_closed_loop
 from tests.control import paper_case as pc
 
 AC = load_params()

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from ptetc_fdm.aircraft import load_params
+from ptetc_fdm.aircraft.params import load_params
 from ptetc_fdm.control import ptetc as P
-from ptetc_fdm.model import (control_matrix, euler_rate_matrix, euler_rate_matrix_inv,
+from ptetc_fdm.aircraft.model import (control_matrix, euler_rate_matrix, euler_rate_matrix_inv,
                              inertia, state_derivative)
 from ptetc_fdm.plants.base import observe
 

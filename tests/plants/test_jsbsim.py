@@ -1,7 +1,7 @@
 """JSBSimPlant: the JSBSim model is eq. (1) of the paper, with the plant's timing.
 
 Fast checks (the whole file runs in seconds): mass and geometry read back,
-aerodynamic forces and moments against ptetc_fdm.model at arbitrary states,
+aerodynamic forces and moments against ptetc_fdm.aircraft.model at arbitrary states,
 thrust and disturbances, reset, the one-step input delay, the environments,
 no ground contact, an Euler-vs-Euler end-to-end run, a short comparison with
 the RK4 analytic plant, and the stand-alone jsbsim script.
@@ -18,10 +18,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ptetc_fdm import model
-from ptetc_fdm.aircraft import PROJECT_ROOT, load_params
+from ptetc_fdm.aircraft import model
+from ptetc_fdm.aircraft.params import PROJECT_ROOT, load_params
 from ptetc_fdm.errors import ConfigError
-from ptetc_fdm.jsbsim_xml import (
+from ptetc_fdm.aircraft.jsbsim_xml import (
     DOUBLET_CSV,
     KG_PER_SLUG,
     KGM2_PER_SLUGFT2,
@@ -226,7 +226,7 @@ def test_ground_never_pushes():
 
 
 class _EulerPlant:
-    """Eq. (1) of ptetc_fdm.model, explicit Euler (what JSBSim does with integrators 1)."""
+    """Eq. (1) of ptetc_fdm.aircraft.model, explicit Euler (what JSBSim does with integrators 1)."""
 
     def __init__(self, n):
         self.j_inv = np.linalg.inv(model.inertia(P))

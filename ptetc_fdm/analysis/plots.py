@@ -1,0 +1,265 @@
+"""Figures. Angles shown in degrees; every axis carries its unit."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from ptetc_fdm.plants import OBS_NAMES  # noqa: E402
+
+RAD2DEG = 180.0 / np.pi
+
+
+def display_name(column: str) -> tuple[str, float]:
+    """Column name in display units and the factor from SI: 'phi_rad' -> ('phi [deg]', 57.3)."""
+    base, _, unit = column.rpartition("_")
+    if unit == "rad":
+        return f"{base} [deg]", RAD2DEG
+    if unit == "radps":
+        return f"{base} [deg/s]", RAD2DEG
+    return f"{base} [{unit.replace('mps', 'm/s')}]", 1.0
+
+
+def plot_crosscheck(t, ref: np.ndarray, other: np.ndarray, uav: int, path: Path, env: str) -> None:
+    """Overlay of every observed state, analytic vs JSBSim, for one UAV (ref, other: (K, 15))."""
+    fig, axes = plt.subplots(5, 3, figsize=(13, 14), sharex=True)
+    for j, (ax, name) in enumerate(zip(axes.ravel(), OBS_NAMES)):
+        label, k = display_name(name)
+        a, b = ref[:, j], other[:, j]
+        if name in ("phi_rad", "theta_rad", "psi_rad"):
+            a, b = np.unwrap(a), np.unwrap(b)
+        ax.plot(t, a * k, lw=1.6, label="analytic (RK4)")
+        ax.plot(t, b * k, lw=1.0, ls="--", label=f"JSBSim ({env})")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("t [s]")
+    axes[0, 0].legend(loc="best", fontsize=8)
+    fig.suptitle(f"Open-loop cross-check, UAV {uav}")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+# --- figures of a closed-loop run (the paper's Fig. 2-5) ------------------------------
+
+_TRACKED = (("V", "V_mps", "speed V [m/s]", 1.0), ("phi", "phi_rad", "roll phi [deg]", RAD2DEG),
+            ("theta", "theta_rad", "pitch theta [deg]", RAD2DEG), ("psi", "psi_rad", "yaw psi [deg]", RAD2DEG))
+_STYLES = ["-", "--", ":", "-."]
+_MARKERS = ["o", "x", "^", "s"]
+#: The paper's claim: consensus within 0.6 s (Section 4).
+PAPER_CONSENSUS_S = 0.6
+
+
+def _uav_colors(n):
+    cmap = plt.get_cmap("tab10")
+    return [cmap(i % 10) for i in range(n)]
+
+
+def _zoom(runs, zoom_s):
+    t_end = max(float(log["t_s"].max()) for _, log in runs)
+    return None if zoom_s is None or zoom_s >= t_end else float(zoom_s)
+
+
+def _tag(uav, run_label, n_runs):
+    return f"UAV {uav}" + (f" ({run_label})" if n_runs > 1 else "")
+
+
+def _per_uav(log, columns):
+    """{uav: {column: array}} for the given columns (one groupby per run)."""
+    cols = ["t_s"] + [c for c in columns if c != "t_s"]
+    return {int(u): {c: rows[c].to_numpy() for c in cols} for u, rows in log.groupby("uav", sort=True)}
+
+
+def _window(arrs, t_max):
+    """The arrays of one UAV cut to t <= t_max (None: whole run)."""
+    if t_max is None:
+        return arrs
+    n = int(np.searchsorted(arrs["t_s"], t_max, side="right"))
+    return {c: v[:n] for c, v in arrs.items()}
+
+
+def _save(fig, path):
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def plot_states_with_bands(runs, path: Path, zoom_s: float | None = 1.0) -> None:
+    """Fig. 2a-d / Fig. 3: speed and attitudes of every UAV, their references and bands.
+
+    ``runs`` is a list of (label, log DataFrame); several runs are overlaid (solid,
+    dashed, dotted...). The bands and the reference are those of the first run. With
+    ``zoom_s`` a second column shows the first zoom_s seconds."""
+    zoom = _zoom(runs, zoom_s)
+    ncol = 2 if zoom else 1
+    fig, axes = plt.subplots(4, ncol, figsize=(10 + 5 * (ncol - 1), 12), squeeze=False)
+    cols = [c for _, col, _, _ in _TRACKED for c in (col,)]
+    extra = [f"{n}_{side}_{col.split('_')[-1]}" for n, col, _, _ in _TRACKED for side in ("lo", "hi")]
+    refs = [f"{col.split('_')[0]}_d_{col.split('_')[-1]}" for _, col, _, _ in _TRACKED]
+    data = [(lab, _per_uav(log, cols + extra + refs)) for lab, log in runs]
+    for row, (name, col, label, k) in enumerate(_TRACKED):
+        unit = col.split("_")[-1]
+        lo_c, hi_c, ref_c = f"{name}_lo_{unit}", f"{name}_hi_{unit}", refs[row]
+        for j, ax in enumerate(axes[row]):
+            t_max = zoom if j == 1 else None
+            for r, (run_label, per) in enumerate(data):
+                for (uav, arrs), color in zip(per.items(), _uav_colors(len(per))):
+                    a = _window(arrs, t_max)
+                    ax.plot(a["t_s"], a[col] * k, color=color, ls=_STYLES[r % 4], lw=1.2,
+                            label=_tag(uav, run_label, len(runs)))
+                    if r == 0:
+                        ax.plot(a["t_s"], a[lo_c] * k, color=color, lw=0.8, alpha=0.5, ls="-.")
+                        ax.plot(a["t_s"], a[hi_c] * k, color=color, lw=0.8, alpha=0.5, ls="-.")
+                if r == 0:
+                    a = _window(next(iter(per.values())), t_max)
+                    ax.plot(a["t_s"], a[ref_c] * k, color="k", lw=1.0, ls=":", label="reference")
+            ax.set_ylabel(label)
+            ax.set_xlabel("t [s]")
+            ax.grid(alpha=0.3)
+            if t_max is not None:
+                ax.set_xlim(0.0, t_max)
+    axes[0, 0].legend(loc="best", fontsize=7, ncol=2)
+    axes[0, 0].set_title("whole run")
+    if zoom:
+        axes[0, 1].set_title(f"first {zoom:g} s")
+    fig.suptitle("States, references (dotted) and constraint bands (dash-dot)")
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def plot_tracking_errors(runs, path: Path, bands: dict, tc: float, zoom_s: float | None = 1.0) -> None:
+    """Fig. 2e-h: tracking errors x_i - x_d of every UAV, with the settling band, Tc and
+    (in the zoom on the first ``zoom_s`` seconds) the paper's 0.6 s."""
+    zoom = _zoom(runs, zoom_s)
+    ncol = 2 if zoom else 1
+    fig, axes = plt.subplots(4, ncol, figsize=(6.5 * ncol + 0.5, 12), squeeze=False)
+    t_end = max(float(log["t_s"].max()) for _, log in runs)
+    cols = [c for _, col, _, _ in _TRACKED for c in (col, f"{col.split('_')[0]}_d_{col.split('_')[-1]}")]
+    data = [(lab, _per_uav(log, cols)) for lab, log in runs]
+    for row, (name, col, label, k) in enumerate(_TRACKED):
+        ref = f"{col.split('_')[0]}_d_{col.split('_')[-1]}"
+        unit = "m/s" if name == "V" else "deg"
+        band = bands[unit]
+        for j, ax in enumerate(axes[row]):
+            t_max = zoom if j == 1 else None
+            for r, (run_label, per) in enumerate(data):
+                for (uav, arrs), color in zip(per.items(), _uav_colors(len(per))):
+                    a = _window(arrs, t_max)
+                    ax.plot(a["t_s"], (a[col] - a[ref]) * k, color=color, ls=_STYLES[r % 4],
+                            lw=1.1, label=_tag(uav, run_label, len(runs)))
+            ax.axhspan(-band, band, color="g", alpha=0.12, lw=0)
+            if tc <= (zoom if j == 1 else t_end):
+                ax.axvline(tc, color="r", lw=0.8, ls="--")
+            if j == 1:
+                ax.set_xlim(0, zoom)
+                ax.axvline(PAPER_CONSENSUS_S, color="m", lw=0.8, ls="--")
+            ax.grid(alpha=0.3)
+            ax.set_ylabel(f"{name}_i - {name}_d [{unit}]")
+            ax.set_xlabel("t [s]")
+    axes[0, 0].legend(loc="best", fontsize=7)
+    axes[0, 0].set_title(f"whole run (green: settling band, red: Tc = {tc:g} s)")
+    if zoom:
+        axes[0, 1].set_title(f"first {zoom:g} s (magenta: the paper's {PAPER_CONSENSUS_S:g} s)")
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def plot_inter_event_times(runs_events, path: Path) -> None:
+    """Fig. 4: inter-event intervals of every UAV, thrust and surfaces."""
+    fig, axes = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
+    for ax, ch in zip(axes, ("thrust", "surfaces")):
+        for r, (run_label, events) in enumerate(runs_events):
+            uavs = sorted(events["uav"].unique())
+            for uav, color in zip(uavs, _uav_colors(len(uavs))):
+                t = np.sort(events.loc[(events["uav"] == uav) & (events["channel"] == ch), "t_s"].to_numpy())
+                if t.size > 1:
+                    ax.plot(t[1:], np.diff(t) * 1e3, ls="none", marker=_MARKERS[r % 4], ms=2,
+                            color=color, label=_tag(uav, run_label, len(runs_events)))
+        ax.set_yscale("log")
+        ax.set_ylabel(f"{ch} inter-event time [ms]")
+        ax.set_xlabel("t [s]")
+        ax.grid(alpha=0.3, which="both")
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(loc="best", fontsize=7, markerscale=3)
+    axes[-1].xaxis.set_tick_params(labelbottom=True)
+    axes[0].xaxis.set_tick_params(labelbottom=True)
+    fig.suptitle("Inter-event intervals")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def event_counts(events) -> dict:
+    """{(uav, channel): count} of an events DataFrame."""
+    return {(int(u), ch): int(n) for (u, ch), n in events.groupby(["uav", "channel"]).size().items()}
+
+
+def plot_event_counts(counts: dict, path: Path, title: str = "Event counts") -> None:
+    """Fig. 5: event counts per UAV and channel; ``counts[label][(uav, channel)] = n``."""
+    labels = list(counts)
+    keys = sorted({k for c in counts.values() for k in c})
+    fig, ax = plt.subplots(figsize=(max(6, 1.2 * len(keys) + 2), 4.5))
+    width = 0.8 / max(len(labels), 1)
+    x = np.arange(len(keys))
+    for r, label in enumerate(labels):
+        vals = [counts[label].get(k, 0) for k in keys]
+        bars = ax.bar(x + (r - (len(labels) - 1) / 2) * width, vals, width, label=label)
+        ax.bar_label(bars, fontsize=7)
+    ax.set_xticks(x, [f"UAV {u}\n{ch}" for u, ch in keys])
+    ax.set_xlabel("UAV and channel")
+    ax.set_ylabel("events [count]")
+    ax.legend(fontsize=8)
+    ax.grid(axis="y", alpha=0.3)
+    ax.set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+FIGURE_FILES = ("states_bands.png", "tracking_errors.png", "inter_event_times.png", "event_counts.png")
+
+
+def plot_run_figures(runs, runs_events, outdir: Path, bands: dict, tc: float) -> list[Path]:
+    """The whole figure set for one run or an overlay of several; returns the files."""
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    files = [outdir / name for name in FIGURE_FILES]
+    plot_states_with_bands(runs, files[0])
+    plot_tracking_errors(runs, files[1], bands, tc)
+    plot_inter_event_times(runs_events, files[2])
+    plot_event_counts({label: event_counts(ev) for label, ev in runs_events}, files[3])
+    return files
+
+
+def run_labels(metas: list[dict], dirs: list[Path]) -> list[str]:
+    """Labels telling runs apart: the meta fields that differ (plant, trigger, controller,
+    scenario), else the directory names."""
+    keys = [k for k in ("scenario", "plant", "environment", "controller", "trigger")
+            if len({str(m.get(k)) for m in metas}) > 1]
+    if not keys or len(metas) == 1:
+        return [metas[0].get("plant", Path(dirs[0]).name)] if len(metas) == 1 else [Path(d).name for d in dirs]
+    labels = [", ".join(str(m.get(k)) for k in keys) for m in metas]
+    return labels if len(set(labels)) == len(labels) else [Path(d).name for d in dirs]
+
+
+def plot_run_dir(run: Path, out: Path | None = None) -> list[Path]:
+    """The figure set of one run directory, into run/figures (or ``out``)."""
+    return plot_runs([run], out or Path(run) / "figures")
+
+
+def plot_runs(runs: list[Path], out: Path, labels: list[str] | None = None) -> list[Path]:
+    """The figure set of one run or the overlays of several run directories, into ``out``."""
+    from ptetc_fdm.analysis.summary import read_run, run_dir
+
+    dirs = [run_dir(r) for r in runs]
+    data = [read_run(d) for d in dirs]
+    metas = [m for _, _, m in data]
+    labels = labels or run_labels(metas, dirs)
+    return plot_run_figures([(lab, log) for lab, (log, _, _) in zip(labels, data)],
+                            [(lab, ev) for lab, (_, ev, _) in zip(labels, data)],
+                            out, metas[0]["settle_bands"], metas[0]["prescribed_time_s"])

@@ -1,0 +1,1 @@
+"""Scenario files: the schema, time expressions for references and bands, topologies, open-loop inputs."""

@@ -1,0 +1,1 @@
+"""The closed loop (loop), a scenario to a run (runner), the logs (record)."""

@@ -1,0 +1,338 @@
+"""`ptetc run`: a scenario file to a closed-loop run and its directory of results.
+
+    build(scenario) -> Setup      every object of the run, sampled on the time grid
+    run(setup, out)  -> summary   fly it; write log.csv, events.csv, meta.json,
+                                  summary.json and figures/, whatever happens
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+
+from ptetc_fdm.aircraft.params import AircraftParams, coefficient_file, load_params
+from ptetc_fdm.analysis.summary import write_summary
+from ptetc_fdm.control import gains as G
+from ptetc_fdm.control import ptetc as P
+from ptetc_fdm.control.rbf import grid_net
+from ptetc_fdm.control.triggers import TriggerSpec, make_trigger
+from ptetc_fdm.errors import ConfigError, SimulationStopped
+from ptetc_fdm.plants import OBS_NAMES, make_plant
+from ptetc_fdm.sim.record import MAX_VALUE_BYTES, StreamingTableCSV, format_events
+from ptetc_fdm.scenario.references import AttitudeReference, SpeedReference, signal
+from ptetc_fdm.scenario.schema import DEG, Scenario
+from ptetc_fdm.sim.loop import ArrayRecorder, run_closed_loop
+
+REF_COLUMNS = ("V_d_mps", "V_d_dot_mps2", "phi_d_rad", "theta_d_rad", "psi_d_rad")
+BAND_COLUMNS = ("V_lo_mps", "V_hi_mps", "phi_lo_rad", "phi_hi_rad",
+                "theta_lo_rad", "theta_hi_rad", "psi_lo_rad", "psi_hi_rad")
+HELD_COLUMNS = ("Tx_held_N", "da_held_rad", "de_held_rad", "dr_held_rad")
+EVENT_COLUMNS = ("t_s", "uav", "channel", "Tx_N", "da_rad", "de_rad", "dr_rad")
+
+
+class Setup(NamedTuple):
+    scenario: Scenario
+    params: AircraftParams
+    plant_kind: str
+    environment: str
+    grid: np.ndarray
+    refs: P.ReferenceSamples
+    bands: P.StateBands
+    disturbances: tuple
+    thrust_trigger: TriggerSpec
+    surface_trigger: TriggerSpec
+    controller: P.PTETCController
+
+
+def _config_error(scenario: Scenario, field: str, err: Exception) -> ConfigError:
+    sub = getattr(err, "field", "")
+    return ConfigError(scenario.source, field + (f".{sub}" if sub else ""), getattr(err, "reason", str(err)))
+
+
+def sample_references(scenario: Scenario, grid: np.ndarray) -> P.ReferenceSamples:
+    ref = scenario.reference
+    try:
+        v, vdot = SpeedReference.from_signal(signal(ref.speed_mps, "speed_mps")).sample(grid)
+        att, attdot = AttitudeReference(**ref.attitude_deg, scale=DEG).sample(grid)
+    except ValueError as err:
+        raise _config_error(scenario, "reference", err) from None
+    return P.ReferenceSamples(v, vdot, att, attdot)
+
+
+def sample_bands(scenario: Scenario, grid: np.ndarray) -> P.StateBands:
+    """The true-state bands (K, N, 4) over (V, roll, pitch, yaw), SI."""
+    k, n = grid.shape[0], scenario.n_uav
+    out = [np.empty((k, n, 4)) for _ in range(4)]
+    for i, uav in enumerate(scenario.uavs):
+        for j, band in enumerate(uav.bands.bands()):
+            try:
+                lo, hi, lo_dot, hi_dot = band.sample(grid)
+            except ValueError as err:
+                raise _config_error(scenario, f"uavs[{i}].bands.{band.name}", err) from None
+            for arr, val in zip(out, (lo, hi, lo_dot, hi_dot)):
+                arr[:, i, j] = val
+    return P.StateBands(*out)
+
+
+def gain_schedule(scenario: Scenario) -> G.GainSchedule:
+    spec = scenario.controller
+    try:
+        base = G.make_gains(scenario.n_uav, **spec.gains)
+        switches = [G.Switch(s.t_s, s.uav - 1, s.gain, s.value) for s in spec.switches]
+        return G.GainSchedule(base, switches)
+    except ValueError as err:
+        raise _config_error(scenario, "controller.gains", err) from None
+
+
+def triggers(scenario: Scenario, kind: str | None = None) -> tuple[TriggerSpec, TriggerSpec]:
+    """The thrust and surface rules (thresholds in SI: N and rad)."""
+    tr = scenario.triggers
+    kind = kind or tr.kind
+    return (make_trigger(kind, tr.thrust_N.a_rel, tr.thrust_N.a_abs),
+            make_trigger(kind, tr.surfaces_deg.a_rel, tr.surfaces_deg.a_abs * DEG))
+
+
+def build(scenario: Scenario, plant: str | None = None, trigger: str | None = None,
+          environment: str | None = None, law: str | None = None) -> Setup:
+    """Every object of a closed-loop run; raises ConfigError naming the field at fault.
+
+    ``law`` ('ptetc' | 'baseline') overrides controller.law (the Setup's scenario then
+    carries the law used). The baseline with ``sampling: periodic`` is sampled every
+    step unless ``trigger`` is given explicitly."""
+    if scenario.controller is None:
+        raise ConfigError(scenario.source, "controller", "a closed-loop run needs a controller section")
+    if law is not None and law != scenario.controller.law:
+        if law not in ("ptetc", "baseline"):
+            raise ConfigError(scenario.source, "controller.law", f"unknown law {law!r}")
+        scenario = scenario.with_changes(
+            controller={**scenario.controller.model_dump(), "law": law})
+    spec = scenario.controller
+    if spec.law == "baseline" and trigger is None and spec.baseline.sampling == "periodic":
+        trigger = "periodic"
+    params = load_params(coefficient_file(scenario.aircraft), scenario.rate_convention)
+    grid = np.arange(scenario.n_steps) * scenario.dt_s
+    refs = sample_references(scenario, grid)
+    bands = sample_bands(scenario, grid)
+    top = scenario.graph()
+    dist = scenario.disturbance_model().sample(grid)
+    thrust_tr, surf_tr = triggers(scenario, trigger)
+    if spec.law == "baseline":
+        controller = _build_baseline(scenario, params, top, refs, thrust_tr, surf_tr)
+        return Setup(scenario, params, plant or scenario.plant, environment or scenario.environment,
+                     grid, refs, bands, dist, thrust_tr, surf_tr, controller)
+    c = spec.constants
+    try:
+        rbf_v = grid_net(spec.rbf_speed.centres, spec.rbf_speed.widths)
+        rbf_w = grid_net(spec.rbf_rate.centres, spec.rbf_rate.widths)
+    except ValueError as err:
+        raise _config_error(scenario, "controller.rbf", err) from None
+    try:
+        controller = P.build_controller(
+            params, P.Graph(top.adjacency, top.leader), gain_schedule(scenario),
+            G.LawConstants(c.mu, c.Tc_s, c.Tf_s, c.varsigma, c.iota), thrust_tr, surf_tr,
+            refs, bands, scenario.dt_s, band_mapping=spec.band_mapping, rbf_v=rbf_v, rbf_w=rbf_w,
+            surface_law=spec.surface_law, neighbour=spec.neighbour, filter_init=spec.filter_init,
+            cross_term=spec.cross_term, gain_cap=spec.gain_cap, check_loop_gain=spec.check_loop_gain,
+            g_hat0=spec.initial_g_hat, lam_v0=spec.initial_lambda_v, lam_w0=spec.initial_lambda_w)
+    except ConfigError:
+        raise
+    except ValueError as err:
+        raise _config_error(scenario, "controller", err) from None
+    return Setup(scenario, params, plant or scenario.plant, environment or scenario.environment,
+                 grid, refs, bands, dist, thrust_tr, surf_tr, controller)
+
+
+def _build_baseline(scenario: Scenario, params, top, refs, thrust_tr, surf_tr):
+    """The comparison controller of controller.baseline (betas from controller.gains unless given)."""
+    from ptetc_fdm.control import baseline as B
+
+    spec = scenario.controller
+    bs = spec.baseline
+    betas = {}
+    for name in ("beta1", "beta2", "beta3", "beta4"):
+        value = getattr(bs, name)
+        betas[name] = spec.gains.get(name) if value is None else value
+        if betas[name] is None:
+            raise ConfigError(scenario.source, f"controller.baseline.{name}",
+                              "not given here nor in controller.gains")
+    try:
+        gains = B.make_gains(scenario.n_uav, bs.k_v, bs.k_vi, bs.k_att, bs.k_rate, **betas)
+    except ValueError as err:
+        raise _config_error(scenario, "controller.baseline", err) from None
+    try:
+        return B.build_baseline(params, P.Graph(top.adjacency, top.leader), gains, refs,
+                                scenario.dt_s, thrust_tr, surf_tr, filter_tau_s=bs.filter_tau_s,
+                                cross_term=bs.cross_term, neighbour=spec.neighbour,
+                                filter_init=spec.filter_init)
+    except ValueError as err:
+        raise _config_error(scenario, "controller.baseline", err) from None
+
+
+LOG_HEADER = ("t_s", "uav") + OBS_NAMES + REF_COLUMNS + BAND_COLUMNS + HELD_COLUMNS + P.SIGNAL_NAMES
+#: Steps per block of log.csv written while the run goes on.
+LOG_BLOCK_STEPS = 2000
+
+
+def log_table(setup: Setup, rec: ArrayRecorder, every: int, start: int = 0, stop: int | None = None):
+    """Header and rows (one per logged step and UAV) of log.csv: every ``every``-th step
+    (events.csv keeps every event whatever ``every`` is), of steps start..stop-1 (default:
+    all recorded)."""
+    stop = rec.n if stop is None else stop
+    rows = slice(-(-start // every) * every, stop, every)
+    m, n = len(range(stop)[rows]), setup.scenario.n_uav
+    out = np.empty((m, n, len(LOG_HEADER)))                 # filled block by block, no temporaries
+    r, b = setup.refs, setup.bands
+    out[:, :, 0] = rec.t[rows][:, None]
+    out[:, :, 1] = np.arange(1, n + 1)
+    c = 2 + len(OBS_NAMES)
+    out[:, :, 2:c] = rec.obs[rows]
+    out[:, :, c] = r.V_d[rows][:, None]
+    out[:, :, c + 1] = r.V_d_dot[rows][:, None]
+    out[:, :, c + 2:c + 5] = r.att_d[rows][:, None, :]
+    c += 5
+    for j in range(4):                                  # lo, hi per variable
+        out[:, :, c + 2 * j] = b.lo[rows, :, j]
+        out[:, :, c + 2 * j + 1] = b.hi[rows, :, j]
+    c += 8
+    out[:, :, c] = rec.thrust_held[rows]
+    out[:, :, c + 1:c + 4] = rec.surf_held[rows]
+    c += 4
+    out[:, :, c:] = rec.signals[rows]
+    return LOG_HEADER, out.reshape(m * n, len(LOG_HEADER))
+
+
+def write_events(path: Path, rec: ArrayRecorder) -> None:
+    """One row per event: time, UAV, channel and the value sent (blank for the other channel).
+
+    Rows in time order, then UAV, thrust before surfaces; values '%.10g' (compiled,
+    :func:`ptetc_fdm.sim.record.format_events`; Python's own formatting if a value needs it)."""
+    n = rec.n
+    fired_t, fired_s = rec.fired_thrust[:n], rec.fired_surf[:n]
+    n_events = int(fired_t.sum()) + int(fired_s.sum())
+    buf = np.empty(n_events * 4 * (MAX_VALUE_BYTES + 1) + 64 * n_events + 64, dtype=np.uint8)
+    used = format_events(np.ascontiguousarray(rec.t[:n]), np.ascontiguousarray(fired_t),
+                         np.ascontiguousarray(fired_s), np.ascontiguousarray(rec.thrust_held[:n]),
+                         np.ascontiguousarray(rec.surf_held[:n]), n, buf)
+    if used < 0:
+        return _write_events_python(path, rec)
+    with open(path, "wb") as f:
+        f.write((",".join(EVENT_COLUMNS) + "\n").encode("latin1"))
+        f.write(buf[:used].tobytes())
+
+
+def _write_events_python(path: Path, rec: ArrayRecorder) -> None:
+    """write_events by Python's own formatting (the reference; used for the values the
+    compiled formatter leaves to Python)."""
+    lines = [",".join(EVENT_COLUMNS)]
+    t_t, i_t, v_t = rec.events("thrust")
+    t_d, i_d, v_d = rec.events("surfaces")
+    rows = [(t, 0, i, f"{v:.10g},,,") for t, i, v in zip(t_t, i_t, v_t)]
+    rows += [(t, 1, i, "," + ",".join(f"{x:.10g}" for x in v)) for t, i, v in zip(t_d, i_d, v_d)]
+    rows.sort(key=lambda r: (r[0], r[2], r[1]))
+    for t, ch, i, vals in rows:
+        lines.append(f"{t:.10g},{i + 1},{('thrust', 'surfaces')[ch]},{vals}")
+    path.write_text("\n".join(lines) + "\n")
+
+
+def fly(setup: Setup, plant, out: Path, on_step=None):
+    """The closed loop on ``plant`` with its logs: log.csv is written while the run goes
+    on (a block every LOG_BLOCK_STEPS steps, on a background thread), the rest of it and
+    events.csv when the run ends, however it ends. Returns (recorder, the
+    SimulationStopped or None); ``on_step(k)`` is called after every step k."""
+    scen = setup.scenario
+    out = Path(out)
+    rec = ArrayRecorder(setup.grid.shape[0], scen.n_uav)
+    done = 0
+
+    def block(start, stop):
+        return lambda: log_table(setup, rec, scen.log_every, start, stop)[1]
+
+    def step_done(k, *_):
+        nonlocal done
+        if k + 1 - done >= LOG_BLOCK_STEPS:
+            log.write(block(done, k + 1))
+            done = k + 1
+        if on_step is not None:
+            on_step(k)
+
+    stop = None
+    with StreamingTableCSV(out / "log.csv", LOG_HEADER, int_columns=(1,)) as log:
+        try:
+            run_closed_loop(plant, setup.controller, setup.thrust_trigger, setup.surface_trigger,
+                            setup.grid, scen.initial_states(), setup.disturbances, setup.bands,
+                            recorder=rec, on_step=step_done,
+                            stop_on_band_exit=scen.stop_on_band_exit)
+        except SimulationStopped as exc:
+            stop = exc
+        except KeyboardInterrupt:
+            stop = SimulationStopped(f"interrupted at t = {rec.t[rec.n - 1]:.3f} s" if rec.n else "interrupted")
+        finally:
+            log.write(block(done, rec.n))
+            write_events(out / "events.csv", rec)
+    return rec, stop
+
+
+def run(setup: Setup, out: Path, progress: bool = False) -> dict:
+    """Fly the closed loop and write the run directory; re-raises a stop after writing."""
+    scen = setup.scenario
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    plant = make_plant(setup.plant_kind, setup.params, scen.n_uav, scen.dt_s,
+                       setup.environment, scen.aircraft)
+    bar, on_step = _progress(setup.grid.shape[0]) if progress else (None, None)
+    stop = None
+    try:
+        _, stop = fly(setup, plant, out, on_step)
+    except BaseException as exc:        # meta.json says what ended the run
+        stop = exc
+        raise
+    finally:
+        plant.close()
+        if bar is not None:
+            bar.close()
+        (out / "meta.json").write_text(json.dumps(_meta(setup, stop), indent=2) + "\n")
+    summary = write_summary(out)
+    from ptetc_fdm.analysis.plots import plot_run_dir
+    plot_run_dir(out)
+    if stop is not None:
+        raise stop
+    return summary
+
+
+def _meta(setup: Setup, stop) -> dict:
+    scen = setup.scenario
+    return {
+        "scenario": scen.name,
+        "source": scen.source,
+        "plant": setup.plant_kind,
+        "environment": setup.environment if setup.plant_kind == "jsbsim" else "analytic",
+        "trigger": setup.thrust_trigger.name,
+        "controller": scen.controller.law,
+        "dt_s": scen.dt_s,
+        "duration_s": scen.duration_s,
+        "log_every": scen.log_every,
+        "completed": stop is None,
+        "stop_reason": None if stop is None else str(stop),
+        "prescribed_time_s": scen.controller.constants.Tc_s,
+        "settle_bands": {"m/s": scen.analysis.settle_speed_mps, "deg": scen.analysis.settle_angle_deg},
+        "neighbour_loop_gain": setup.controller.loop_gain,
+    }
+
+
+def _progress(total: int):
+    """A tqdm bar on a terminal (none otherwise), updated every 1000 steps."""
+    import sys
+
+    from tqdm import tqdm
+
+    if not sys.stderr.isatty():
+        return None, None
+    bar = tqdm(total=total, unit="step", unit_scale=True, mininterval=0.5)
+
+    def on_step(k):
+        if k % 1000 == 999:
+            bar.update(1000)
+    return bar, on_step

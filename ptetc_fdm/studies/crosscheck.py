@@ -1,0 +1,190 @@
+"""Open-loop cross-check: the same inputs through the analytic plant and JSBSim.
+
+The metric is the NASA NESC check-case one, delta% = 100 max|u - u_ref| /
+max|u_ref| per state, with the analytic plant as the reference. The input
+sequence of each plant is shifted by its ``input_delay_steps`` so that both see
+each input act on the same step.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from ptetc_fdm.aircraft.params import coefficient_file, load_params
+from ptetc_fdm.scenario.inputs import sample_open_loop
+from ptetc_fdm.plants import OBS_NAMES, Plant, make_plant
+from ptetc_fdm.sim.record import TimeSeriesLog
+from ptetc_fdm.scenario.schema import Scenario
+
+ANGLE_COLUMNS = ("phi_rad", "theta_rad", "psi_rad")
+
+
+def run_open_loop(plant: Plant, x0: np.ndarray, thrust: np.ndarray, surfaces: np.ndarray,
+                  delay: int, log: TimeSeriesLog) -> np.ndarray:
+    """Step the plant through the input sequence delayed by ``delay`` steps.
+
+    thrust (K,) and surfaces (K, 3) are the same for every UAV. Returns the
+    observations (K, N, 15), obs[0] at t = 0.
+    """
+    n, dt = plant.n_uav, plant.dt
+    zeros = np.zeros((n, 3))
+    k_steps = thrust.shape[0]
+    obs = np.empty((k_steps, n, len(OBS_NAMES)))
+    obs[0] = plant.reset(x0, np.full(n, thrust[0]), np.tile(surfaces[0], (n, 1)))
+    log.record(0.0, obs[0])
+    for k in range(k_steps - 1):
+        j = max(k - delay, 0)
+        obs[k + 1] = plant.step(np.full(n, thrust[j]), np.tile(surfaces[j], (n, 1)), zeros, zeros)
+        if log.wants(k + 1):
+            log.record((k + 1) * dt, obs[k + 1])
+    return obs
+
+
+def nesc_delta_pct(u: np.ndarray, u_ref: np.ndarray) -> np.ndarray:
+    """NESC check-case metric along axis 0: 100 max|u - u_ref| / max|u_ref|."""
+    scale = np.max(np.abs(u_ref), axis=0)
+    diff = np.max(np.abs(u - u_ref), axis=0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(scale > 0, 100.0 * diff / scale, np.where(diff > 0, np.inf, 0.0))
+
+
+def compare(obs: np.ndarray, obs_ref: np.ndarray, tolerance_pct: float,
+            per_state_pct: dict[str, float]) -> list[dict]:
+    """Per UAV, per state: max |difference|, delta% and pass/fail. Angles unwrapped."""
+    a, r = obs.copy(), obs_ref.copy()
+    for name in ANGLE_COLUMNS:
+        j = OBS_NAMES.index(name)
+        a[:, :, j] = np.unwrap(a[:, :, j], axis=0)
+        r[:, :, j] = np.unwrap(r[:, :, j], axis=0)
+    max_abs = np.max(np.abs(a - r), axis=0)
+    delta = nesc_delta_pct(a, r)
+    result = []
+    for i in range(obs.shape[1]):
+        states = {}
+        for j, name in enumerate(OBS_NAMES):
+            tol = per_state_pct.get(name, tolerance_pct)
+            states[name] = {
+                "max_abs_diff": float(max_abs[i, j]),
+                "delta_pct": float(delta[i, j]),
+                "tolerance_pct": tol,
+                "pass": bool(delta[i, j] <= tol),
+            }
+        result.append({"uav": i + 1, "states": states})
+    return result
+
+
+#: Effects separating the matched from the standard environment, added one at a
+#: time (JSBSimPlant options): numerics, density, gravity, Earth rotation.
+EFFECTS = (
+    ("matched", dict(environment="matched")),
+    ("+ JSBSim default integrators, 1 frame/step",
+     dict(environment="matched", integrators=None, substeps=1, restart=False)),
+    ("+ standard atmosphere", dict(environment="matched", integrators=None, substeps=1,
+                                   restart=False, density="standard")),
+    ("+ WGS84 gravity", dict(environment="standard", rotation=False)),
+    ("+ Earth rotation (= standard)", dict(environment="standard")),
+)
+
+
+def _fly(plant: Plant, scenario: Scenario, delay: int, csv: Path | None) -> np.ndarray:
+    """The scenario's open-loop inputs through one plant, input aligned to ``delay`` steps."""
+    thrust, surfaces = sample_open_loop(scenario.open_loop, scenario.time_grid())
+    log = TimeSeriesLog(OBS_NAMES, scenario.n_uav, scenario.n_steps, scenario.log_every)
+    try:
+        return run_open_loop(plant, scenario.initial_states(), thrust, surfaces,
+                             delay - plant.input_delay_steps, log)
+    finally:
+        if csv is not None:
+            log.write_csv(csv)
+        plant.close()
+
+
+def _plants(scenario: Scenario, jsbsim_options: dict):
+    from ptetc_fdm.plants.analytic import AnalyticPlant
+    from ptetc_fdm.plants.jsbsim import JSBSimPlant
+
+    params = load_params(coefficient_file(scenario.aircraft), scenario.rate_convention)
+    n, dt = scenario.n_uav, scenario.dt_s
+    return (AnalyticPlant(params, n, dt),
+            JSBSimPlant(params, n, dt, aircraft=scenario.aircraft, **jsbsim_options))
+
+
+def crosscheck(scenario: Scenario, out: Path, environment: str | None = None,
+               plot: bool = True, **jsbsim_options) -> dict:
+    """Run both plants on the scenario's open-loop inputs; write CSVs, JSON and plots."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    env = environment or scenario.environment
+    analytic, jsb = _plants(scenario, dict(jsbsim_options, environment=env))
+    delay = max(analytic.input_delay_steps, jsb.input_delay_steps)
+    obs = {"analytic": _fly(analytic, scenario, delay, out / "analytic.csv"),
+           "jsbsim": _fly(jsb, scenario, delay, out / "jsbsim.csv")}
+    t, n, dt = scenario.time_grid(), scenario.n_uav, scenario.dt_s
+    uavs = compare(obs["jsbsim"], obs["analytic"], scenario.crosscheck.tolerance_pct,
+                   scenario.crosscheck.per_state_pct)
+    report = {
+        "scenario": scenario.name,
+        "source": scenario.source,
+        "environment": env,
+        "jsbsim_options": jsbsim_options,
+        "reference": "analytic",
+        "metric": "delta_pct = 100 max|u - u_ref| / max|u_ref| (NASA NESC check-case)",
+        "dt_s": dt,
+        "duration_s": scenario.duration_s,
+        "pass": all(s["pass"] for u in uavs for s in u["states"].values()),
+        "uavs": uavs,
+    }
+    (out / "crosscheck.json").write_text(json.dumps(report, indent=2) + "\n")
+    if plot:
+        from ptetc_fdm.analysis.plots import plot_crosscheck
+        for i in range(n):
+            plot_crosscheck(t, obs["analytic"][:, i], obs["jsbsim"][:, i], i + 1,
+                            out / f"overlay_uav{i + 1}.png", env)
+    return report
+
+
+def attribute(scenario: Scenario, out: Path) -> dict:
+    """delta% of every state (worst UAV) against the analytic plant, for the JSBSim
+    plant going from matched to standard one effect at a time (EFFECTS)."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = []
+    ref = None
+    for label, options in EFFECTS:
+        analytic, jsb = _plants(scenario, options)
+        if ref is None:
+            ref = _fly(analytic, scenario, jsb.input_delay_steps, None)
+        obs = _fly(jsb, scenario, jsb.input_delay_steps, None)
+        uavs = compare(obs, ref, scenario.crosscheck.tolerance_pct, scenario.crosscheck.per_state_pct)
+        worst = {name: max(u["states"][name]["delta_pct"] for u in uavs) for name in OBS_NAMES}
+        rows.append({"effect": label, "jsbsim_options": options, "delta_pct": worst})
+    report = {"scenario": scenario.name, "reference": "analytic", "rows": rows}
+    (out / "attribution.json").write_text(json.dumps(report, indent=2) + "\n")
+    return report
+
+
+def format_attribution(report: dict) -> str:
+    """Worst-UAV delta% per state (columns) for each step from matched to standard (rows)."""
+    names = OBS_NAMES
+    lines = [f"{'JSBSim environment':<44}" + "".join(f"{n:>11}" for n in names)]
+    for row in report["rows"]:
+        lines.append(f"{row['effect']:<44}" + "".join(f"{row['delta_pct'][n]:>11.3g}" for n in names))
+    return "\n".join(lines)
+
+
+def format_table(report: dict) -> str:
+    """The delta% of every state (rows) for every UAV (columns), failures marked."""
+    uavs = report["uavs"]
+    head = f"{'state':<11}" + "".join(f"{'UAV ' + str(u['uav']) + ' delta%':>16}" for u in uavs)
+    lines = [f"cross-check {report['scenario']} ({report['environment']}), reference: analytic", head]
+    for name in OBS_NAMES:
+        cells = []
+        for u in uavs:
+            s = u["states"][name]
+            cells.append(f"{s['delta_pct']:>15.4g}{' ' if s['pass'] else '!'}")
+        lines.append(f"{name:<11}" + "".join(cells))
+    lines.append("PASS" if report["pass"] else "FAIL: states marked ! exceed their tolerance")
+    return "\n".join(lines)

@@ -1,0 +1,1 @@
+"""What acts on the aircraft and the team besides the controller: disturbances."""

@@ -1,0 +1,69 @@
+"""The NESC metric and the per-state comparison, on hand-made series."""
+
+import numpy as np
+
+from ptetc_fdm.studies.crosscheck import compare, nesc_delta_pct
+from ptetc_fdm.plants import OBS_NAMES
+
+
+def test_nesc_metric():
+    ref = np.array([[0.0], [2.0], [-4.0]])
+    u = np.array([[0.1], [2.0], [-4.2]])
+    np.testing.assert_allclose(nesc_delta_pct(u, ref), [100 * 0.2 / 4.0])
+
+
+def test_nesc_metric_zero_reference():
+    z = np.zeros((3, 2))
+    out = nesc_delta_pct(z + [[0, 1e-9]], z)
+    assert out[0] == 0.0 and np.isinf(out[1])
+
+
+def test_compare_unwraps_angles():
+    k, n = 50, 1
+    ref = np.ones((k, n, len(OBS_NAMES)))
+    psi = OBS_NAMES.index("psi_rad")
+    ref[:, 0, psi] = np.linspace(3.0, 3.4, k)  # crosses +pi
+    other = ref.copy()
+    other[:, 0, psi] = np.angle(np.exp(1j * ref[:, 0, psi]))  # wrapped to (-pi, pi]
+    out = compare(other, ref, 0.1, {})[0]["states"]
+    assert out["psi_rad"]["delta_pct"] < 1e-9 and out["psi_rad"]["pass"]
+
+
+def test_compare_flags_excess():
+    ref = np.ones((10, 2, len(OBS_NAMES)))
+    other = ref.copy()
+    other[5, 1, 0] = 1.01
+    other[5, 0, 3] = 1.02  # u_mps of UAV 1: 2 %, under its own 5 % tolerance
+    out = compare(other, ref, 0.1, {"u_mps": 5.0})
+    assert out[0]["states"]["x_m"]["pass"] and out[0]["states"]["u_mps"]["pass"]
+    assert not out[1]["states"]["x_m"]["pass"]
+    assert abs(out[1]["states"]["x_m"]["delta_pct"] - 1.0) < 1e-9
+
+
+def test_matched_crosscheck_end_to_end(tmp_path, capsys):
+    """The shipped scenario: every state of every UAV within delta% <= 0.1 (matched)."""
+    import json
+
+    from ptetc_fdm.cli import main
+
+    assert main(["crosscheck", "scenarios/crosscheck.yaml", "--out", str(tmp_path)]) == 0
+    report = json.loads((tmp_path / "crosscheck.json").read_text())
+    assert report["pass"] and report["environment"] == "matched"
+    worst = max(s["delta_pct"] for u in report["uavs"] for s in u["states"].values())
+    assert worst <= 0.1
+    for name in ("analytic.csv", "jsbsim.csv", "overlay_uav1.png", "overlay_uav3.png"):
+        assert (tmp_path / name).stat().st_size > 0
+    header = (tmp_path / "jsbsim.csv").read_text().splitlines()[0]
+    assert header.startswith("t_s,uav,x_m,y_m,z_m,u_mps")
+    assert "PASS" in capsys.readouterr().out
+
+
+def test_crosscheck_exit_1_over_tolerance(tmp_path):
+    from ptetc_fdm.cli import main
+
+    text = open("scenarios/crosscheck.yaml").read()
+    text = text.replace("duration_s: 10.0", "duration_s: 0.5").replace("tolerance_pct: 0.1", "tolerance_pct: 1.0e-12")
+    scen = tmp_path / "tight.yaml"
+    scen.write_text(text)
+    assert main(["crosscheck", str(scen), "--out", str(tmp_path / "out"), "--no-plots"]) == 1
+    assert (tmp_path / "out" / "crosscheck.json").is_file()
