@@ -5,16 +5,39 @@
 - :mod:`.rbf`        Gaussian RBF bases (Lemma 7)
 - :mod:`.filters`    the prescribed-time command filter (66)
 - :mod:`.gains`      typed per-UAV gains with time switches, Section 4's values
-- :mod:`.ptetc`      the law (23)-(35), (58)-(66) and :class:`PTETCController`
+- :mod:`.law_types` option codes, signal names and the containers the parts share
+- :mod:`.graph`      consensus errors (23), (28) over the graph's links
+- :mod:`.velocity`   the speed subsystem (9), (33)-(35)
+- :mod:`.attitude`   the attitude subsystem (60)-(63), (65)
+- :mod:`.neighbours` what UAVs broadcast and sum from neighbours; the neighbour loop gain
+- :mod:`.error_bands` consensus-error bands (24), (29) from the state bands
+- :mod:`.linalg`, :mod:`.feedback` 3x3 tuple algebra; the prescribed-time feedback
+- :mod:`.ptetc`      the per-step kernel chaining them and :class:`PTETCController`
 
 See docs/controller.md for every reading and choice.
 """
 
-from ptetc_fdm.control.gains import (GainSchedule, Gains, LawConstants, Switch, make_gains,
-                                     paper_constants, paper_schedule)
-from ptetc_fdm.control.ptetc import (BAND_VARIABLES, SIGNAL_NAMES, ErrorBands, Graph,
-                                     PTETCController, ReferenceSamples, StateBands, Thresholds,
-                                     build_controller, error_bands, neighbour_loop_gain, thresholds_from_triggers)
+from ptetc_fdm.control.error_bands import error_bands
+from ptetc_fdm.control.gains import (
+                                     Gains,
+                                     GainSchedule,
+                                     LawConstants,
+                                     Switch,
+                                     make_gains,
+                                     paper_constants,
+                                     paper_schedule,
+)
+from ptetc_fdm.control.law_types import (
+                                     BAND_VARIABLES,
+                                     SIGNAL_NAMES,
+                                     ErrorBands,
+                                     Graph,
+                                     ReferenceSamples,
+                                     StateBands,
+                                     Thresholds,
+)
+from ptetc_fdm.control.neighbours import neighbour_loop_gain
+from ptetc_fdm.control.ptetc import PTETCController, build_controller, thresholds_from_triggers
 from ptetc_fdm.control.rbf import RBFNet, default_rate_net, default_speed_net, grid_net
 from ptetc_fdm.control.triggers import TriggerSpec, fixed, make_trigger, periodic, relative
 

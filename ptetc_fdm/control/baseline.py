@@ -35,13 +35,31 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ptetc_fdm.aircraft.model import (
+    control_matrix,
+    euler_rate_matrix,
+    euler_rate_matrix_inv,
+    inertia,
+    matTvec,
+    matvec,
+)
 from ptetc_fdm.aircraft.params import AircraftParams
-from ptetc_fdm.control.ptetc import (FILTER_INIT_XI, FILTER_INITS, N_SIGNALS, NEIGHBOUR_MODES,
-                                     SIG, Graph, ReferenceSamples, Thresholds, check_graph,
-                                     consensus_error, consensus_feedforward, consensus_weight,
-                                     const_matmul, inv3, neighbour_loop_gain, neighbour_packet,
-                                     neighbour_rate_sums, rate_drift, speed_model)
-from ptetc_fdm.aircraft.model import control_matrix, euler_rate_matrix, euler_rate_matrix_inv, inertia, matTvec, matvec
+from ptetc_fdm.control.attitude import rate_drift
+from ptetc_fdm.control.error_bands import check_graph
+from ptetc_fdm.control.graph import consensus_error, consensus_feedforward, consensus_weight
+from ptetc_fdm.control.law_types import (
+    FILTER_INIT_XI,
+    FILTER_INITS,
+    N_SIGNALS,
+    NEIGHBOUR_MODES,
+    SIG,
+    Graph,
+    ReferenceSamples,
+    Thresholds,
+)
+from ptetc_fdm.control.linalg import const_matmul, inv3
+from ptetc_fdm.control.neighbours import neighbour_loop_gain, neighbour_packet, neighbour_rate_sums
+from ptetc_fdm.control.velocity import speed_model
 
 #: Signal columns this controller leaves NaN (no meaning without the transformation).
 UNUSED_SIGNALS = ("Phi_v_spm", "p_v_s2pm2", "u1_pm", "lam_v",
@@ -51,7 +69,6 @@ UNUSED_SIGNALS = ("Phi_v_spm", "p_v_s2pm2", "u1_pm", "lam_v",
 #: Default gains (docs/analysis.md): conventional bandwidths with time-scale separation.
 DEFAULT_GAINS = {"k_v": 2.0, "k_vi": 0.0, "k_att": 5.0, "k_rate": 25.0}
 DEFAULT_FILTER_TAU_S = 0.01
-
 
 class BaselineGains(NamedTuple):
     """Per-UAV linear gains: k_v (N,) 1/s, k_vi (N,) 1/s^2, k_att (N, 3) 1/s, k_rate (N, 3) 1/s,
@@ -65,7 +82,6 @@ class BaselineGains(NamedTuple):
     beta2: np.ndarray
     beta3: np.ndarray
     beta4: np.ndarray
-
 
 def per_uav(name: str, value, n_uav: int, axes: bool) -> np.ndarray:
     """A gain as an (N,) array (axes False) or (N, 3) (axes True): one number for all,
@@ -94,7 +110,6 @@ def per_uav(name: str, value, n_uav: int, axes: bool) -> np.ndarray:
         raise ValueError(f"gain {name} must be finite")
     return out
 
-
 def make_gains(n_uav: int, k_v, k_vi, k_att, k_rate, beta1, beta2, beta3, beta4) -> BaselineGains:
     """Checked per-UAV gains: k_v, k_att, k_rate > 0; k_vi, beta2, beta4 >= 0; beta1, beta3 >= 0."""
     g = BaselineGains(per_uav("k_v", k_v, n_uav, False), per_uav("k_vi", k_vi, n_uav, False),
@@ -108,7 +123,6 @@ def make_gains(n_uav: int, k_v, k_vi, k_att, k_rate, beta1, beta2, beta3, beta4)
         if np.any(getattr(g, f) < 0.0):
             raise ValueError(f"gain {f} must be >= 0")
     return g
-
 
 class BaselineController:
     """Command-filtered backstepping with linear gains, the same interface as
@@ -239,7 +253,6 @@ class BaselineController:
         self.prev_att[:, :] = att
         self.steps += 1
         return thrust, delta
-
 
 def build_baseline(aircraft: AircraftParams, graph: Graph, gains: BaselineGains,
                    refs: ReferenceSamples, dt: float, thrust_trigger, surface_trigger,

@@ -37,7 +37,7 @@ from typing import Callable, NamedTuple, Optional
 
 import numpy as np
 
-from ptetc_fdm.control.ptetc import BAND_VARIABLES, N_SIGNALS, SIGNAL_NAMES, StateBands
+from ptetc_fdm.control.law_types import BAND_VARIABLES, N_SIGNALS, SIGNAL_NAMES, StateBands
 from ptetc_fdm.control.ptetc import kernel_step, thresholds_from_triggers
 from ptetc_fdm.control.triggers import TriggerSpec, fires, hold
 from ptetc_fdm.errors import SimulationStopped

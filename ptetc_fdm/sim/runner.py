@@ -17,6 +17,7 @@ from ptetc_fdm.aircraft.params import AircraftParams, coefficient_file, load_par
 from ptetc_fdm.analysis.summary import write_summary
 from ptetc_fdm.control import gains as G
 from ptetc_fdm.control import ptetc as P
+from ptetc_fdm.control.law_types import SIGNAL_NAMES
 from ptetc_fdm.control.rbf import grid_net
 from ptetc_fdm.control.triggers import TriggerSpec, make_trigger
 from ptetc_fdm.errors import ConfigError, SimulationStopped
@@ -171,7 +172,7 @@ def _build_baseline(scenario: Scenario, params, top, refs, thrust_tr, surf_tr):
         raise _config_error(scenario, "controller.baseline", err) from None
 
 
-LOG_HEADER = ("t_s", "uav") + OBS_NAMES + REF_COLUMNS + BAND_COLUMNS + HELD_COLUMNS + P.SIGNAL_NAMES
+LOG_HEADER = ("t_s", "uav") + OBS_NAMES + REF_COLUMNS + BAND_COLUMNS + HELD_COLUMNS + SIGNAL_NAMES
 #: Steps per block of log.csv written while the run goes on.
 LOG_BLOCK_STEPS = 2000
 
