@@ -1,0 +1,634 @@
+"""Bad inputs and faults thrown at the `ptetc` command, and what each one got back.
+
+    python scripts/hardening.py [--out docs/hardening.md] [--jobs 2] [--only CATEGORY]
+
+Every case runs `python -m ptetc_fdm ...` in a fresh temporary directory. A case
+passes when the exit status is the expected one, stderr has no Python traceback,
+every stderr line is the command's own (`ptetc: ...`, at most 20), and the
+case's own check holds (e.g. no run directory left by a refused run, a stopped
+run's directory complete and accepted by `ptetc analyze --check`). Writes the
+table of all cases as markdown (docs/hardening.md) and exits 1 if any failed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+from typing import Callable, NamedTuple
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+PAPER = yaml.safe_load((ROOT / "scenarios/paper.yaml").read_text())
+CROSS = yaml.safe_load((ROOT / "scenarios/crosscheck.yaml").read_text())
+DELETE = object()
+SHORT_S = 0.05
+TIMEOUT_S = 300
+
+
+class Case(NamedTuple):
+    category: str
+    example: str
+    setup: Callable[[Path], "Plan"]
+
+
+class Plan(NamedTuple):
+    """Commands to run in order (each: argv after `ptetc`, expected exit statuses), an
+    optional driver for the last one (signals), and a final check -> '' or what is wrong."""
+
+    commands: list
+    check: Callable[[Path], str] | None = None
+    drive: Callable[[subprocess.Popen], None] | None = None
+    env: dict | None = None
+    cwd: str = ""
+
+
+class Outcome(NamedTuple):
+    case: Case
+    ok: bool
+    exits: list
+    first_line: str
+    problem: str
+
+
+# ---------------------------------------------------------------- helpers
+def short(base: dict, seconds: float = SHORT_S) -> dict:
+    sc = copy.deepcopy(base)
+    sc["duration_s"] = seconds
+    return sc
+
+
+def mutate(doc: dict, path: str, value) -> dict:
+    """Set (or delete with DELETE) the dotted path in a copy; ``path`` 'a.b.0.c'."""
+    doc = copy.deepcopy(doc)
+    keys = path.split(".")
+    node = doc
+    for k in keys[:-1]:
+        node = node[int(k)] if isinstance(node, list) else node[k]
+    last = int(keys[-1]) if isinstance(node, list) else keys[-1]
+    if value is DELETE:
+        del node[last]
+    else:
+        node[last] = value
+    return doc
+
+
+def rename(doc: dict, path: str, new: str) -> dict:
+    doc = copy.deepcopy(doc)
+    keys = path.split(".")
+    node = doc
+    for k in keys[:-1]:
+        node = node[int(k)] if isinstance(node, list) else node[k]
+    node[new] = node.pop(keys[-1])
+    return doc
+
+
+def write_yaml(tmp: Path, doc, name: str = "s.yaml") -> Path:
+    path = tmp / name
+    path.write_text(yaml.safe_dump(doc, sort_keys=False))
+    return path
+
+
+def no_dir(name: str) -> Callable[[Path], str]:
+    return lambda tmp: f"{name} was created by a refused run" if (tmp / name).exists() else ""
+
+
+def refused_scenario(doc_or_text, kind: str = "run") -> Callable[[Path], Plan]:
+    """validate and run (or crosscheck) both refuse with exit 2; run makes no directory."""
+    def setup(tmp: Path) -> Plan:
+        if isinstance(doc_or_text, (bytes, str)):
+            path = tmp / "s.yaml"
+            (path.write_bytes if isinstance(doc_or_text, bytes) else path.write_text)(doc_or_text)
+        else:
+            path = write_yaml(tmp, doc_or_text)
+        second = ([kind, str(path), "--out", str(tmp / "out")] +
+                  (["--quiet", "--plant", "analytic"] if kind == "run" else ["--no-plots"]))
+        return Plan([(["validate", str(path)], (2,)), (second, (2,))], no_dir("out"))
+    return setup
+
+
+def accepted_scenario(doc) -> Callable[[Path], Plan]:
+    def setup(tmp: Path) -> Plan:
+        path = write_yaml(tmp, doc)
+        return Plan([(["validate", str(path)], (0,)),
+                     (["run", str(path), "--plant", "analytic", "--quiet", "--out",
+                       str(tmp / "out")], (0, 1))])
+    return setup
+
+
+def named_run(doc) -> Callable[[Path], Plan]:
+    """A run with the default output path (runs/<name>-...): refused, or written under runs/."""
+    def setup(tmp: Path) -> Plan:
+        work = tmp / "work"
+        work.mkdir()
+        path = write_yaml(work, doc)
+
+        def check(tmp):
+            stray = sorted({p.name for p in tmp.iterdir()} - {"work"}) + \
+                sorted({p.name for p in work.iterdir()} - {"s.yaml", "runs"})
+            return f"wrote outside runs/: {stray}" if stray else ""
+        return Plan([(["run", str(path), "--plant", "analytic", "--quiet"], (0, 2))], check=check,
+                    cwd="work")
+    return setup
+
+
+def cli(argv: list, expect=(2,), files: dict | None = None) -> Callable[[Path], Plan]:
+    """A command line; '{tmp}' in argv is the case's directory, '{short}' the paper scenario
+    cut to 0.05 s; files written first."""
+    def setup(tmp: Path) -> Plan:
+        write_yaml(tmp, short(PAPER), "short.yaml")
+        for name, data in (files or {}).items():
+            p = tmp / name
+            p.parent.mkdir(parents=True, exist_ok=True)
+            (p.write_bytes if isinstance(data, bytes) else p.write_text)(data)
+        return Plan([([a.replace("{short}", str(tmp / "short.yaml")).replace("{tmp}", str(tmp)) for a in argv], expect)])
+    return setup
+
+
+# ---------------------------------------------------------------- a real run to damage
+_RUN_CACHE: dict = {}
+
+
+def base_run(seconds: float = 0.3) -> Path:
+    """One short analytic run of the paper scenario, made once, copied by the cases."""
+    if seconds not in _RUN_CACHE:
+        d = Path(tempfile.mkdtemp(prefix="ptetc-hardening-base-"))
+        path = write_yaml(d, short(PAPER, seconds))
+        subprocess.run([sys.executable, "-m", "ptetc_fdm", "run", str(path), "--plant", "analytic",
+                        "--quiet", "--out", str(d / "run")], check=True, capture_output=True)
+        _RUN_CACHE[seconds] = d / "run"
+    return _RUN_CACHE[seconds]
+
+
+def damaged(edit: Callable[[Path], None], expect=(2,), target: str = "dir") -> Callable[[Path], Plan]:
+    """A copy of the base run, damaged by ``edit``, given to analyze (and plot)."""
+    def setup(tmp: Path) -> Plan:
+        import shutil
+        run = tmp / "run"
+        shutil.copytree(base_run(), run)
+        edit(run)
+        arg = str(run / "log.csv") if target == "log" else str(run)
+        return Plan([(["analyze", arg], expect), (["plot", str(run), "--out", str(tmp / "fig")], expect)])
+    return setup
+
+
+def text_edit(name: str, fn: Callable[[str], str]) -> Callable[[Path], None]:
+    def edit(run: Path) -> None:
+        p = run / name
+        p.write_text(fn(p.read_text()))
+    return edit
+
+
+def _lines(fn):
+    return lambda s: "\n".join(fn(s.split("\n")))
+
+
+def _cell(row: int, col: int, value: str):
+    def fn(lines):
+        cells = lines[row].split(",")
+        cells[col] = value
+        lines[row] = ",".join(cells)
+        return lines
+    return _lines(fn)
+
+
+# ---------------------------------------------------------------- the cases
+def scenario_cases() -> list[Case]:
+    s = short(PAPER)
+    cases = []
+    values = {
+        "dt_s": [0, -0.001, True, "abc", float("nan"), float("inf"), 1e308, None, [0.001], 1e-12],
+        "duration_s": [0, -1.0, float("nan"), float("inf"), "40", None, 1e308, 3600.0 * 24 * 365],
+        "log_every": [0, -1, 1.5, "x", 10 ** 9, float("nan"), True],
+        "uavs.0.V_mps": [0, -20.0, float("nan"), float("inf"), "fast", None, 1e308],
+        "uavs.0.altitude_m": [float("nan"), -1e308, "high"],
+        "uavs.0.theta_deg": [float("inf"), "x"],
+        "uavs.0.bands.roll_deg": [{"abs": -5.0}, {"abs": 0.0}, {"lower": 5.0, "upper": -5.0},
+                                  {"abs": "sin("}, {"abs": "foo(t)"}, {"abs": "1/(t-t)"},
+                                  {"abs": "t**1e6"}, {"absolute": 5.0}, "five", {"abs": float("nan")}],
+        "uavs.0.bands.speed_mps": [{"lower": 30.0, "upper": 100.0}, {"lower": 0.0, "upper": 10.0}],
+        "uavs.1.bands.pitch_deg": [{"abs": "10 + sin(0.1*t"}, {"abs": "__import__('os')"}],
+        "uavs": [[], None, "three", [PAPER["uavs"][0]]],
+        "topology.edges": [[[1, 4]], [[1, 1]], [[0, 2]], "ring", [[1, 2, 3]], [[1, float("nan")]]],
+        "topology.leader": [[], [4], [0], None, [-1], "all"],
+        "reference.speed_mps": [{"initial": -20.0}, {"initial": float("nan")}, "fast",
+                                {"initial": 20.0, "segments": [[0.0, 40.0, -1.0]]},
+                                {"initial": 20.0, "segments": [[0.0, 140.0, 1.0]]}],
+        "reference.attitude_deg": [{"roll": 90.0, "pitch": 0.0, "yaw": 0.0}, {"roll": "x"}],
+        "disturbances.d_v_mps2": [["0.25*sin(t)"], ["a*t", "0", "0"], [float("nan"), 0, 0], "big"],
+        "disturbances.d_w_radps2": [{9: ["0", "0", "0"]}, {2: ["0", "0"]}],
+        "triggers.kind": ["sometimes", None, 3],
+        "triggers.thrust_N.a_rel": [-0.6, float("nan"), float("inf"), "x"],
+        "triggers.surfaces_deg.a_abs": [-1.0, float("nan")],
+        "controller.gains.k21": [[[5.0], [10.0]], [[5.0, 1.0], [10.0], [5.0]], "five", [[float("nan")], [10.0], [5.0]]],
+        "controller.gains.beta2": [1.0, -1.0, float("nan")],
+        "controller.gains.k11": [0.0, -20.0, float("inf")],
+        "controller.constants.mu": [0.0, 1.0, -0.13, float("nan")],
+        "controller.constants.Tc_s": [0.0, -3.0, float("nan")],
+        "controller.constants.Tf_s": [0.0, -1.0],
+        "controller.switches": [[{"t_s": 10.0, "uav": 5, "gain": "k11", "value": 15.0}],
+                                [{"t_s": 10.0, "uav": 2, "gain": "k99", "value": 15.0}],
+                                [{"t_s": float("nan"), "uav": 2, "gain": "k11", "value": 15.0}],
+                                [{"t_s": 10.0, "uav": 2, "gain": "k11", "value": "x"}]],
+        "controller.rbf_speed.widths": [[0.0, 0.2, 0.1], [20.0, 0.2], [-1.0, 0.2, 0.1]],
+        "controller.rbf_rate.centres": [[], "x"],
+        "controller.law": ["pid"],
+        "controller.surface_law": ["magic"],
+        "controller.band_mapping": ["both"],
+        "aircraft": ["../../../tmp/x", "/etc", "no_such_aircraft", "", "ptetc_uav/../ptetc_uav", None],
+        "plant": ["xplane"],
+        "environment": ["mars"],
+        "analysis.settle_speed_mps": [-0.5, float("nan")],
+    }
+    for path, vals in values.items():
+        for v in vals:
+            cat = "scenario: " + path.split(".")[0]
+            cases.append(Case(cat, f"{path}: {v!r}"[:90], refused_scenario(mutate(s, path, v))))
+    for name in ("../escape", "a/b", "", "..", "/abs", "x\0y", "." * 300, "~user"):
+        cases.append(Case("scenario: name", f"name: {name!r}"[:90], named_run(mutate(s, "name", name))))
+    for path in ("dt_s", "duration_s", "uavs", "reference", "controller", "controller.gains",
+                 "controller.gains.k31", "controller.constants", "uavs.0.V_mps", "triggers"):
+        cases.append(Case("scenario: missing key", f"deleted {path}", refused_scenario(mutate(s, path, DELETE))))
+    for path, new in (("dt_s", "dt"), ("controller", "controler"), ("controller.gains.k11", "k_11"),
+                      ("uavs.0.V_mps", "V"), ("triggers.thrust_N", "thrust"), ("duration_s", "Duration_s")):
+        cases.append(Case("scenario: unknown key", f"{path} -> {new}", refused_scenario(rename(s, path, new))))
+    cases.append(Case("scenario: unknown key", "extra top-level key 'colour'",
+                      refused_scenario({**s, "colour": "red"})))
+    text = yaml.safe_dump(s, sort_keys=False)
+    raw = [
+        ("empty file", ""), ("only a comment", "# nothing\n"), ("a YAML list", "- 1\n- 2\n"),
+        ("a YAML scalar", "42\n"), ("YAML syntax error", "name: [unclosed\n"),
+        ("tab indentation", text.replace("  ", "\t", 3)),
+        ("binary bytes", bytes(range(256)) * 4), ("latin-1 text", ("name: caf\xe9\n" + text).encode("latin-1")),
+        ("a NUL byte", "name: a\0b\n" + text), ("duplicate key dt_s", text + "dt_s: 0.5\n"),
+        ("a YAML alias bomb", "a: &a [1,1,1,1,1,1,1,1]\nb: &b [*a,*a,*a,*a,*a,*a,*a,*a]\n"
+                              "c: &c [*b,*b,*b,*b,*b,*b,*b,*b]\nd: &d [*c,*c,*c,*c,*c,*c,*c,*c]\n"
+                              "e: [*d,*d,*d,*d,*d,*d,*d,*d]\n"),
+        ("a python tag", "!!python/object/apply:os.system ['true']\n"),
+    ]
+    for label, data in raw:
+        cases.append(Case("scenario: file", label, refused_scenario(data)))
+    cases.append(Case("scenario: file", "no such file",
+                      cli(["validate", "{tmp}/missing.yaml"]) ))
+    cases.append(Case("scenario: file", "a directory", cli(["validate", "{tmp}"])))
+    cases.append(Case("scenario: file", "an over-long path", cli(["validate", "{tmp}/" + "x" * 5000 + ".yaml"])))
+    cases.append(Case("scenario: file", "a path through a file",
+                      cli(["validate", "{tmp}/f.yaml/s.yaml"], files={"f.yaml": "x: 1\n"})))
+    c = short(CROSS)
+    for path, v in (("open_loop", DELETE), ("open_loop.thrust_N.trim", float("nan")),
+                    ("open_loop.ramp_s", -1.0), ("crosscheck.tolerance_pct", -0.1),
+                    ("open_loop.elevator_deg.doublets", [{"t_s": 3.0, "width_s": -0.5, "amplitude": 2.0}])):
+        cases.append(Case("scenario: crosscheck", f"{path}: {'deleted' if v is DELETE else repr(v)}",
+                          refused_scenario(mutate(c, path, v), kind="crosscheck")))
+    cases.append(Case("scenario: good", "the paper scenario, 0.05 s", accepted_scenario(s)))
+    return cases
+
+
+def cli_cases() -> list[Case]:
+    p = str(ROOT / "scenarios/paper.yaml")
+    rows = [
+        ([], "no subcommand"), (["fly"], "unknown subcommand"), (["run"], "missing argument"),
+        (["run", p, "--plnt", "jsbsim"], "unknown option"), (["run", p, "--plant", "xplane"], "bad choice"),
+        (["run", p, "--trigger", "often"], "bad trigger"), (["compare", p, "--jobs", "zero"], "non-integer --jobs"),
+        (["compare", "{short}", "--jobs", "0", "--quiet", "--out", "{tmp}/c"], "--jobs 0"),
+        (["compare", "{short}", "--jobs", "-3", "--quiet", "--out", "{tmp}/c"], "--jobs -3"),
+        (["compare", p, "--plants", "xplane", "--out", "{tmp}/c"], "unknown --plants"),
+        (["analyze", "{tmp}/nothing"], "analyze a missing path"),
+        (["plot", "{tmp}/nothing"], "plot a missing path"),
+        (["crosscheck", str(ROOT / "scenarios/paper.yaml"), "--out", "{tmp}/x"], "crosscheck without open_loop"),
+        (["compare", str(ROOT / "scenarios/crosscheck.yaml"), "--out", "{tmp}/c"], "compare without controller"),
+        (["run", str(ROOT / "scenarios/crosscheck.yaml"), "--out", "{tmp}/r"], "run without controller"),
+    ]
+    cases = [Case("command line", label, cli(argv)) for argv, label in rows]
+    cases.append(Case("command line", "--version", cli(["--version"], expect=(0,))))
+    cases.append(Case("command line", "--help", cli(["--help"], expect=(0,))))
+    return cases
+
+
+def analyze_cases() -> list[Case]:
+    strip = lambda n: (lambda run: (run / n).unlink())
+    rows = [
+        ("empty log.csv", text_edit("log.csv", lambda s: "")),
+        ("header only", text_edit("log.csv", lambda s: s.split("\n", 1)[0] + "\n")),
+        ("truncated mid-line", text_edit("log.csv", lambda s: s[: len(s) - 37])),
+        ("truncated mid-header", text_edit("log.csv", lambda s: s[:50])),
+        ("a column deleted", text_edit("log.csv", _lines(lambda ls: [",".join(l.split(",")[:3] + l.split(",")[4:]) for l in ls]))),
+        ("a column renamed", text_edit("log.csv", lambda s: s.replace("V_mps", "V_kmh", 1))),
+        ("a text cell", text_edit("log.csv", _cell(5, 4, "abc"))),
+        ("a nan cell", text_edit("log.csv", _cell(5, 4, "nan"))),
+        ("an inf cell", text_edit("log.csv", _cell(5, 4, "inf"))),
+        ("UAV id 7", text_edit("log.csv", _cell(5, 1, "7"))),
+        ("UAV id -1", text_edit("log.csv", _cell(5, 1, "-1"))),
+        ("time going back", text_edit("log.csv", _cell(30, 0, "-1"))),
+        ("rows shuffled", text_edit("log.csv", _lines(lambda ls: ls[:1] + ls[1:-1][::-1] + ls[-1:]))),
+        ("binary garbage", lambda run: (run / "log.csv").write_bytes(bytes(range(256)) * 50)),
+        ("empty events.csv", text_edit("events.csv", lambda s: "")),
+        ("events channel 'flaps'", text_edit("events.csv", lambda s: s.replace(",thrust,", ",flaps,", 1))),
+        ("events UAV 9", text_edit("events.csv", _cell(1, 1, "9"))),
+        ("events text time", text_edit("events.csv", _cell(1, 0, "soon"))),
+        ("events truncated", text_edit("events.csv", lambda s: s[: len(s) - 5])),
+        ("events.csv missing", strip("events.csv")),
+        ("log.csv missing", strip("log.csv")),
+        ("meta.json missing (killed run)", strip("meta.json")),
+        ("meta.json corrupt", text_edit("meta.json", lambda s: s[: len(s) // 2])),
+        ("meta.json a list", text_edit("meta.json", lambda s: "[1, 2]")),
+        ("meta.json dt_s a string", text_edit("meta.json", lambda s: json.dumps({**json.loads(s), "dt_s": "fast"}))),
+        ("meta.json settle_bands null", text_edit("meta.json", lambda s: json.dumps({**json.loads(s), "settle_bands": None}))),
+        ("meta.json NaN token", text_edit("meta.json", lambda s: s.replace('"dt_s": 0.001', '"dt_s": NaN'))),
+    ]
+    cases = [Case("analyze/plot: damaged run", label, damaged(edit)) for label, edit in rows]
+    cases.append(Case("analyze/plot: damaged run", "summary.json corrupt (analyze --check)",
+                      lambda tmp: _summary_corrupt(tmp)))
+    for opt, v in (("--tc", "nan"), ("--tc", "-1"), ("--settle-speed", "-1"), ("--settle-angle", "inf"),
+                   ("--settle-speed", "x")):
+        cases.append(Case("analyze: options", f"{opt} {v}", _analyze_opt(opt, v)))
+    return cases
+
+
+def _summary_corrupt(tmp: Path) -> Plan:
+    import shutil
+    run = tmp / "run"
+    shutil.copytree(base_run(), run)
+    (run / "summary.json").write_text("{not json")
+    return Plan([(["analyze", str(run), "--check"], (1, 2))])
+
+
+def _analyze_opt(opt, v):
+    def setup(tmp: Path) -> Plan:
+        return Plan([(["analyze", str(base_run()), opt, v], (2,))])
+    return setup
+
+
+def _complete_dir(out: Path, plant_log: bool = True) -> str:
+    for name in ("log.csv", "events.csv", "meta.json", "summary.json"):
+        if not (out / name).is_file():
+            return f"{name} missing in {out.name}"
+    r = subprocess.run([sys.executable, "-m", "ptetc_fdm", "analyze", str(out), "--check"],
+                       capture_output=True, text=True)
+    return "" if r.returncode == 0 else f"analyze --check exit {r.returncode}: {r.stderr.strip()[:120]}"
+
+
+def _signal_case(plant: str, sig: int, expect: tuple) -> Callable[[Path], Plan]:
+    def setup(tmp: Path) -> Plan:
+        path = write_yaml(tmp, short(PAPER, 20.0))
+        out = tmp / "out"
+
+        def drive(proc):
+            time.sleep(6.0)                      # imports, compile cache load, some steps
+            proc.send_signal(sig)
+        return Plan([(["run", str(path), "--plant", plant, "--quiet", "--out", str(out)], expect)],
+                    check=lambda tmp: _complete_dir(out), drive=drive)
+    return setup
+
+
+def _kill9_case(tmp: Path) -> Plan:
+    path = write_yaml(tmp, short(PAPER, 20.0))
+    out = tmp / "out"
+
+    def drive(proc):
+        time.sleep(6.0)
+        proc.kill()
+
+    def check(tmp):
+        r = subprocess.run([sys.executable, "-m", "ptetc_fdm", "analyze", str(out)], capture_output=True, text=True)
+        lines = [l for l in r.stderr.splitlines() if l.strip()]
+        if out.exists() and (out / "meta.json").exists():
+            return "a killed run left a directory that looks finished"
+        if r.returncode != 2 or len(lines) != 1 or "Traceback" in r.stderr:
+            return f"analyze after kill -9: exit {r.returncode}, {len(lines)} stderr lines"
+        return ""
+    return Plan([(["run", str(path), "--plant", "analytic", "--quiet", "--out", str(out)], (-9,))],
+                check=check, drive=drive)
+
+
+def _used_out(force: bool):
+    def setup(tmp: Path) -> Plan:
+        path = write_yaml(tmp, short(PAPER, 0.1))
+        out = str(tmp / "out")
+        first = (["run", str(path), "--plant", "analytic", "--quiet", "--out", out], (0,))
+        second = (["run", str(path), "--plant", "jsbsim", "--quiet", "--out", out] + (["--force"] if force else []),
+                  (0,) if force else (2,))
+
+        def check(tmp):
+            meta = json.loads((tmp / "out" / "meta.json").read_text())
+            want = "jsbsim" if force else "analytic"
+            return "" if meta.get("plant") == want else f"meta.json plant {meta.get('plant')}, expected {want}"
+        return Plan([first, second], check=check)
+    return setup
+
+
+def _concurrent(tmp: Path) -> Plan:
+    path = write_yaml(tmp, short(PAPER, 20.0))
+    out = tmp / "out"
+    holder = {}
+
+    def drive(proc):
+        pass
+
+    def setup_second():
+        holder["p"] = subprocess.Popen([sys.executable, "-m", "ptetc_fdm", "run", str(path), "--plant", "analytic",
+                                        "--quiet", "--out", str(out)], stdout=subprocess.DEVNULL,
+                                       stderr=subprocess.PIPE, text=True)
+        time.sleep(4.0)
+
+    def check(tmp):
+        p = holder["p"]
+        p.wait(timeout=TIMEOUT_S)
+        if p.returncode != 0:
+            return f"the first run ended with {p.returncode}: {p.stderr.read()[:100]}"
+        return _complete_dir(out)
+    setup_second()
+    return Plan([(["run", str(path), "--plant", "analytic", "--quiet", "--out", str(out)], (2,))], check=check)
+
+
+def _symlink(tmp: Path) -> Plan:
+    path = write_yaml(tmp, short(PAPER, 0.1))
+    out = tmp / "out"
+    out.mkdir()
+    victim = tmp / "victim.txt"
+    victim.write_text("precious\n")
+    (out / "log.csv").symlink_to(victim)
+
+    def check(tmp):
+        return "" if victim.read_text() == "precious\n" else "the symlink target was overwritten"
+    return Plan([(["run", str(path), "--plant", "analytic", "--quiet", "--out", str(out), "--force"], (0, 2))],
+                check=check)
+
+
+def _out_is_file(tmp: Path) -> Plan:
+    path = write_yaml(tmp, short(PAPER, 0.1))
+    (tmp / "file").write_text("x")
+    return Plan([(["run", str(path), "--plant", "analytic", "--quiet", "--out", str(tmp / "file")], (2,))])
+
+
+def _out_under_file(tmp: Path) -> Plan:
+    path = write_yaml(tmp, short(PAPER, 0.1))
+    (tmp / "file").write_text("x")
+    return Plan([(["run", str(path), "--plant", "analytic", "--quiet", "--out", str(tmp / "file" / "run")], (2,))])
+
+
+def _resume_corrupt(tmp: Path) -> Plan:
+    path = write_yaml(tmp, short(PAPER, 0.1))
+    out = tmp / "cmp"
+
+    first = (["compare", str(path), "--out", str(out), "--quiet", "--plants", "analytic", "--jobs", "1"], (0,))
+    return Plan([first], check=lambda tmp: _resume_second(tmp, path, out))
+
+
+def _resume_second(tmp, path, out) -> str:
+    metas = sorted(out.glob("*/meta.json"))
+    if not metas:
+        return "compare wrote no run directories"
+    metas[0].write_text("{corrupt")
+    r = subprocess.run([sys.executable, "-m", "ptetc_fdm", "compare", str(path), "--out", str(out), "--quiet",
+                        "--plants", "analytic", "--jobs", "1", "--resume"], capture_output=True, text=True)
+    if r.returncode != 0 or "Traceback" in r.stderr:
+        return f"--resume over a corrupt meta.json: exit {r.returncode} {r.stderr.strip()[-120:]}"
+    return ""
+
+
+def _big_run(tmp: Path) -> Plan:
+    doc = short(PAPER, 3600.0)
+    path = write_yaml(tmp, doc)
+    return Plan([(["validate", str(path)], (2,)),
+                 (["run", str(path), "--plant", "analytic", "--quiet", "--out", str(tmp / "out")], (2,))],
+                check=no_dir("out"))
+
+
+def _nan_crosscheck(tmp: Path) -> Plan:
+    doc = mutate(short(CROSS, 2.0), "open_loop.thrust_N.trim", 1e30)
+    path = write_yaml(tmp, doc)
+
+    def check(tmp):
+        p = tmp / "x" / "crosscheck.json"
+        if not p.exists():
+            return ""
+        try:
+            json.loads(p.read_text(), parse_constant=lambda c: (_ for _ in ()).throw(ValueError(c)))
+        except ValueError as exc:
+            return f"crosscheck.json is not strict JSON ({exc})"
+        return ""
+    return Plan([(["crosscheck", str(path), "--out", str(tmp / "x"), "--no-plots"], (1, 2))], check=check)
+
+
+def fault_cases() -> list[Case]:
+    return [
+        Case("fault: signal", "SIGINT, analytic", _signal_case("analytic", signal.SIGINT, (130,))),
+        Case("fault: signal", "SIGTERM, analytic", _signal_case("analytic", signal.SIGTERM, (143,))),
+        Case("fault: signal", "SIGINT, jsbsim", _signal_case("jsbsim", signal.SIGINT, (130,))),
+        Case("fault: signal", "SIGTERM, jsbsim", _signal_case("jsbsim", signal.SIGTERM, (143,))),
+        Case("fault: signal", "kill -9, then analyze", _kill9_case),
+        Case("fault: output", "a used --out", _used_out(False)),
+        Case("fault: output", "a used --out with --force", _used_out(True)),
+        Case("fault: output", "a concurrent run into the same --out", _concurrent),
+        Case("fault: output", "log.csv in --out a symlink", _symlink),
+        Case("fault: output", "--out is a file", _out_is_file),
+        Case("fault: output", "--out under a file", _out_under_file),
+        Case("fault: resources", "duration_s 3600 at dt 1 ms, every step logged", _big_run),
+        Case("fault: crosscheck", "thrust 1e30 N (non-finite states)", _nan_crosscheck),
+        Case("fault: compare", "--resume over a corrupt meta.json", _resume_corrupt),
+    ]
+
+
+# ---------------------------------------------------------------- running
+def run_case(case: Case) -> Outcome:
+    with tempfile.TemporaryDirectory(prefix="ptetc-hardening-") as d:
+        tmp = Path(d)
+        try:
+            plan = case.setup(tmp)
+        except Exception as exc:                      # the harness's own failure, reported as such
+            return Outcome(case, False, [], "", f"set-up failed: {exc!r}")
+        exits, first, problem = [], "", ""
+        env = {**os.environ, **(plan.env or {})}
+        for i, (argv, expect) in enumerate(plan.commands):
+            last = i == len(plan.commands) - 1
+            proc = subprocess.Popen([sys.executable, "-m", "ptetc_fdm", *argv], cwd=tmp / plan.cwd, env=env,
+                                    stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                    errors="replace")
+            if last and plan.drive is not None:
+                plan.drive(proc)
+            try:
+                _, err = proc.communicate(timeout=TIMEOUT_S)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                _, err = proc.communicate()
+                problem = problem or f"timed out after {TIMEOUT_S} s"
+            exits.append(proc.returncode)
+            lines = [l for l in err.splitlines() if l.strip()]
+            first = first or (lines[0] if lines else "")
+            if proc.returncode not in expect:
+                problem = problem or f"`{argv[0] if argv else ''}` exit {proc.returncode}, expected {expect}"
+            if "Traceback" in err:
+                problem = problem or "a traceback"
+            elif proc.returncode != 0 and proc.returncode != -9:
+                if not lines:
+                    problem = problem or "no message"
+                elif len(lines) > 20 or any(not l.startswith("ptetc") for l in lines):
+                    problem = problem or f"{len(lines)} stderr lines, not all ptetc's own"
+        if not problem and plan.check is not None:
+            problem = plan.check(tmp)
+        return Outcome(case, not problem, exits, first, problem)
+
+
+def write_table(path: Path, outcomes: list[Outcome]) -> None:
+    n_ok = sum(o.ok for o in outcomes)
+    cats: dict = {}
+    for o in outcomes:
+        c = cats.setdefault(o.case.category, [0, 0])
+        c[0] += 1
+        c[1] += o.ok
+    lines = [
+        "# Hardening: bad inputs and faults",
+        "",
+        "<!-- Generated by `python scripts/hardening.py` (make hardening); do not edit by hand. -->",
+        "",
+        f"{len(outcomes)} cases, {n_ok} as required (right exit status, the command's own one-line "
+        "messages, no traceback, nothing lost or mixed), "
+        f"{len(outcomes) - n_ok} not. Each case runs `python -m ptetc_fdm` in a fresh directory; "
+        "scenario cases are the shipped paper scenario (0.05 s) with one change, given to both "
+        "`validate` and `run` (both must refuse, and `run` must leave no directory).",
+        "",
+        "| category | cases | as required |",
+        "|---|---|---|",
+    ]
+    lines += [f"| {c} | {v[0]} | {v[1]} |" for c, v in cats.items()]
+    lines += ["", "| category | example | exit statuses | first stderr line | outcome |", "|---|---|---|---|---|"]
+    for o in outcomes:
+        ex = o.case.example.replace("|", "\\|").replace("\0", "\\0")
+        first = o.first_line.replace("|", "\\|")[:110]
+        lines.append(f"| {o.case.category} | `{ex}` | {', '.join(map(str, o.exits))} | {first} | "
+                     f"{'ok' if o.ok else 'FAIL: ' + o.problem.replace('|', '/')} |")
+    path.write_text("\n".join(lines) + "\n")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--out", default=str(ROOT / "docs/hardening.md"))
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--only", help="run only the categories containing this text")
+    args = ap.parse_args(argv)
+    cases = scenario_cases() + cli_cases() + analyze_cases() + fault_cases()
+    if args.only:
+        cases = [c for c in cases if args.only in c.category]
+    base_run()
+    with ThreadPoolExecutor(args.jobs) as pool:
+        outcomes = list(pool.map(run_case, cases))
+    write_table(Path(args.out), outcomes)
+    bad = [o for o in outcomes if not o.ok]
+    for o in bad:
+        print(f"FAIL {o.case.category}: {o.case.example}: {o.problem}", file=sys.stderr)
+    print(f"{len(outcomes)} cases, {len(outcomes) - len(bad)} as required; wrote {args.out}")
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
