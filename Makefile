@@ -1,16 +1,21 @@
-# make demo: the paper scenario on JSBSim (runs/paper/) and the plant cross-check (runs/crosscheck/)
-# make test: the test suite
+# make demo:    the paper scenario on JSBSim (runs/paper/) and the plant cross-check (runs/crosscheck/)
+# make test:    the test suite
+# make results: every run the docs quote (runs/results/), then the generated regions of
+#               README.md and docs/*.md rewritten from them (a few minutes of CPU)
+# make lock:    re-resolve the dependencies and rewrite constraints.txt (the pinned versions)
+# Every install is pinned by constraints.txt (pip install -c).
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
+PIN := --constraint constraints.txt
 
-.PHONY: demo test crosscheck bench clean
+.PHONY: demo test results bench lock clean
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -e '.[test]'
+	$(BIN)/pip install --quiet $(PIN) --upgrade pip
+	$(BIN)/pip install --quiet $(PIN) -e '.[test]'
 	touch $(STAMP)
 
 demo: $(STAMP)
@@ -20,8 +25,23 @@ demo: $(STAMP)
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
 
+results: $(STAMP)
+	nice $(BIN)/python -m ptetc_fdm.studies.results --out runs/results README.md docs/*.md
+
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench.py
+
+# pip, then the project's dependencies as pip resolves them today, in a scratch venv;
+# constraints.txt keeps its comment header
+lock:
+	rm -rf .venv-lock
+	$(PYTHON) -m venv .venv-lock
+	.venv-lock/bin/pip install --quiet --upgrade pip
+	.venv-lock/bin/pip install --quiet -e '.[test]'
+	{ grep '^#' constraints.txt; .venv-lock/bin/pip freeze --all --exclude-editable \
+	  | grep -v -e '^#' -e '^setuptools==' -e '^wheel=='; } > constraints.txt.new
+	mv constraints.txt.new constraints.txt
+	rm -rf .venv-lock
 
 clean:
 	rm -rf $(VENV) runs

@@ -22,6 +22,7 @@ from ptetc_fdm.control.rbf import grid_net
 from ptetc_fdm.control.triggers import TriggerSpec, make_trigger
 from ptetc_fdm.errors import ConfigError, SimulationStopped
 from ptetc_fdm.plants import OBS_NAMES, make_plant
+from ptetc_fdm.provenance import provenance
 from ptetc_fdm.sim.record import MAX_VALUE_BYTES, StreamingTableCSV, format_events
 from ptetc_fdm.scenario.references import AttitudeReference, SpeedReference, signal
 from ptetc_fdm.scenario.schema import DEG, Scenario
@@ -320,6 +321,7 @@ def _meta(setup: Setup, stop) -> dict:
         "prescribed_time_s": scen.controller.constants.Tc_s,
         "settle_bands": {"m/s": scen.analysis.settle_speed_mps, "deg": scen.analysis.settle_angle_deg},
         "neighbour_loop_gain": setup.controller.loop_gain,
+        "provenance": provenance(),
     }
 
 

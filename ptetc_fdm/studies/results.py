@@ -1,0 +1,602 @@
+"""`make results`: every run the documentation quotes, and the docs' generated regions.
+
+    python -m ptetc_fdm.studies.results --out runs/results README.md docs/*.md [--jobs 2] [--render-only]
+
+The runs, each in its own directory under OUT (the usual run directories):
+
+    paper-matched/    `ptetc compare scenarios/paper.yaml` (both plants, JSBSim matched)
+    paper-standard/   the same on JSBSim only, standard environment
+    funnel/           `ptetc compare scenarios/funnel.yaml`
+    as-written/       the paper's law as written (Tf = 1 s, no gain cap), JSBSim, relative trigger,
+                      matched and standard
+    crosscheck-*/     `ptetc crosscheck scenarios/crosscheck.yaml` matched, standard, --attribute
+
+two at a time in separate processes; then OUT/results.json (every number the docs quote,
+read from those directories) and, in each markdown file given, every region
+
+    <!-- results:begin NAME -->
+    (generated)
+    <!-- results:end NAME -->
+
+rewritten from results.json (the prose around stays as written). An unknown or unclosed
+region is an error (one line, exit status 2).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from multiprocessing import get_context
+from pathlib import Path
+
+from ptetc_fdm.errors import ConfigError
+from ptetc_fdm.studies import compare as C
+
+COMMAND = "make results"
+RESULTS_FILE = "results.json"
+#: Compare groups: name -> (scenario file, JSBSim environment, plants).
+GROUPS = {
+    "paper-matched": ("paper.yaml", "matched", C.PLANTS),
+    "paper-standard": ("paper.yaml", "standard", ("jsbsim",)),
+    "funnel": ("funnel.yaml", None, C.PLANTS),
+}
+#: The paper's law as written: what docs/controller.md 7a, 7b change back.
+AS_WRITTEN = {"Tf_s": 1.0, "gain_cap": 0.0}
+AS_WRITTEN_RUNS = {"jsbsim-matched-relative": "matched", "jsbsim-standard-relative": "standard"}
+CROSSCHECKS = ("matched", "standard", "attribution")
+PLANT_LABEL = {("analytic", "analytic"): "analytic", ("jsbsim", "matched"): "JSBSim matched",
+               ("jsbsim", "standard"): "JSBSim standard"}
+VAR_NAME = {"V": "speed", "phi": "roll", "theta": "pitch", "psi": "yaw"}
+BEGIN = re.compile(r"<!-- results:begin ([A-Za-z0-9_-]+) -->")
+END = re.compile(r"<!-- results:end ([A-Za-z0-9_-]+) -->")
+
+
+# ---------------------------------------------------------------- the runs
+def as_written(scenario):
+    """The scenario with the paper's Tf and no gain cap."""
+    ctl = scenario.controller
+    consts = {**ctl.constants.model_dump(), "Tf_s": AS_WRITTEN["Tf_s"]}
+    return scenario.with_changes(controller={**ctl.model_dump(), "constants": consts,
+                                             "gain_cap": AS_WRITTEN["gain_cap"]})
+
+
+def _crosscheck(path: str, out: str, kind: str) -> dict:
+    """One cross-check (matched, standard) or the attribution into ``out``; never raises."""
+    from ptetc_fdm.scenario import schema
+    from ptetc_fdm.studies import crosscheck as X
+
+    res = {"dir": out, "status": "completed", "message": ""}
+    try:
+        scen = schema.load(path)
+        if kind == "attribution":
+            X.attribute(scen, Path(out))
+        else:
+            X.crosscheck(scen, Path(out), environment=kind)
+    except Exception as exc:  # noqa: BLE001 - recorded, the other runs go on
+        res["status"], res["message"] = "failed", f"{type(exc).__name__}: {exc}"
+    return res
+
+
+def tasks(scenarios: Path, out: Path) -> list[tuple]:
+    """(function, args) of every run: the JSBSim runs of the paper scenario first (the
+    longest), the five-second funnel runs last."""
+    from ptetc_fdm.scenario import schema
+
+    paper = str(scenarios / "paper.yaml")
+    runs = {group: [(C.run_one, (str(scenarios / name), spec, str(out / group / spec.name), env))
+                    for spec in C.plan(plants)] for group, (name, env, plants) in GROUPS.items()}
+    written = as_written(schema.load(paper))
+    slow = [t for g in ("paper-matched", "paper-standard") for t in runs[g] if t[1][1].plant == "jsbsim"]
+    slow += [(C.run_one, (written, C.RunSpec(name, "jsbsim", "ptetc", "relative"),
+                          str(out / "as-written" / name), env)) for name, env in AS_WRITTEN_RUNS.items()]
+    rest = [t for t in runs["paper-matched"] if t[1][1].plant != "jsbsim"]
+    rest += [(_crosscheck, (str(scenarios / "crosscheck.yaml"), str(out / f"crosscheck-{kind}"), kind))
+             for kind in CROSSCHECKS]
+    return slow + rest + runs["funnel"]
+
+
+def run_everything(scenarios: Path, out: Path, jobs: int = 2) -> None:
+    """Every task, ``jobs`` at a time in spawned processes; then the compare reports."""
+    todo = tasks(scenarios, out)
+    t0 = time.perf_counter()
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=get_context("spawn")) as pool:
+        futures = [(pool.submit(fn, *args), args) for fn, args in todo]
+        for i, (fut, args) in enumerate(futures, 1):
+            res = fut.result()
+            note = f" ({res['message']})" if res["message"] else ""
+            print(f"[{i}/{len(todo)}, {time.perf_counter() - t0:.0f} s] {res['dir']}: {res['status']}{note}",
+                  flush=True)
+    for group, (name, env, plants) in GROUPS.items():
+        C.compare(scenarios / name, out / group, environment=env, plants=plants, report_only=True)
+
+
+# ---------------------------------------------------------------- results.json
+def _run(d: Path) -> dict:
+    """status, message and summary of a run directory (summary None if it has none)."""
+    meta_file, summ = d / "meta.json", d / "summary.json"
+    if not meta_file.is_file():
+        return {"status": "missing", "message": "no run directory with meta.json", "summary": None,
+                "provenance": None}
+    meta = json.loads(meta_file.read_text())
+    return {"status": "completed" if meta.get("completed") else "stopped",
+            "message": meta.get("stop_reason") or "", "provenance": meta.get("provenance"),
+            "summary": json.loads(summ.read_text()) if summ.is_file() else None}
+
+
+def elevator_alternation(run_dir: Path, uav: int, min_steps: int = 100) -> dict | None:
+    """Where the held elevator of ``uav`` starts alternating sign every step to the end of
+    the log (None if the last ``min_steps`` steps do not): time, speed, the first four
+    values and the last (deg), and the final pitch error (deg)."""
+    import numpy as np
+    import pandas as pd
+
+    log = pd.read_csv(run_dir / "log.csv", usecols=["t_s", "uav", "V_mps", "theta_rad", "theta_d_rad",
+                                                     "de_held_rad"])
+    rows = log[log["uav"] == uav]
+    de = np.degrees(rows["de_held_rad"].to_numpy())
+    flips = np.sign(de[1:]) * np.sign(de[:-1]) < 0
+    steady = np.flatnonzero(~flips)
+    k0 = 0 if steady.size == 0 else steady[-1] + 1     # flips[k0:] all True: de[k0..] alternates
+    if flips.size - k0 < min_steps:
+        return None
+    t, v = rows["t_s"].to_numpy(), rows["V_mps"].to_numpy()
+    err = np.degrees(rows["theta_rad"].to_numpy() - rows["theta_d_rad"].to_numpy())
+    return {"uav": uav, "t_s": float(t[k0]), "V_mps": float(v[k0]), "first_deg": de[k0:k0 + 4].tolist(),
+            "last_deg": float(de[-1]), "t_end_s": float(t[-1]), "final_pitch_error_deg": float(err[-1])}
+
+
+def collect(out: Path) -> dict:
+    """Everything the regions quote, from the run directories under ``out``."""
+    out = Path(out)
+    runs, claims = {}, {}
+    for group, (_, _, plants) in GROUPS.items():
+        for spec in C.plan(plants):
+            runs[f"{group}/{spec.name}"] = _run(out / group / spec.name)
+        report = out / group / "report.json"
+        if report.is_file():
+            claims[group] = json.loads(report.read_text())["claims"]
+    for name in AS_WRITTEN_RUNS:
+        runs[f"as-written/{name}"] = _run(out / "as-written" / name)
+    cross = {}
+    for kind in CROSSCHECKS:
+        f = out / f"crosscheck-{kind}" / ("attribution.json" if kind == "attribution" else "crosscheck.json")
+        cross[kind] = json.loads(f.read_text()) if f.is_file() else None
+    periodic = out / "paper-standard" / "jsbsim-ptetc-periodic"
+    alternation = elevator_alternation(periodic, 2) if (periodic / "log.csv").is_file() else None
+    prov = next((r["provenance"] for r in runs.values() if r["provenance"]), None)
+    return {"command": COMMAND, "date": time.strftime("%Y-%m-%d", time.gmtime()), "provenance": prov,
+            "runs": runs, "claims": claims, "crosscheck": cross, "standard_periodic_elevator": alternation}
+
+
+# ---------------------------------------------------------------- formatting
+def _n(x, fmt=".3g", none="-"):
+    """A number for a table: ints with thousands separators, floats by ``fmt`` ('big':
+    whole numbers with separators from 100 on, else 3 digits)."""
+    if fmt == "big" and x is not None and not isinstance(x, int):
+        return f"{x:,.0f}" if abs(x) >= 100 else format(x, ".3g")
+    return C._num(x, fmt, none)
+
+
+def _summary(data, key):
+    r = data["runs"].get(key)
+    return None if r is None else r["summary"]
+
+
+def _counts(s, i) -> str:
+    if s is None or i >= len(s["uavs"]):
+        return "-"
+    e = s["uavs"][i]["events"]
+    return f"{e['thrust']['count']:,} / {e['surfaces']['count']:,}"
+
+
+def _never(s) -> str:
+    """'UAV i var, ...': what never settles."""
+    return ", ".join(f"UAV {u['uav']} {VAR_NAME[n]}" for u in s["uavs"] for n, tr in u["tracking"].items()
+                     if tr["settling_time_s"] is None)
+
+
+def _settling(s) -> str:
+    """Team settling time (s), or 'never (UAV i var, ...)'."""
+    if s is None:
+        return "-"
+    if s["team"]["settling_time_s"] is not None:
+        return f"{s['team']['settling_time_s']:.3f}"
+    return f"never ({_never(s)})"
+
+
+def _min_gap_steps(s):
+    gaps = [u["events"][ch]["min_inter_event_s"] for u in s["uavs"] for ch in ("thrust", "surfaces")
+            if u["events"][ch]["min_inter_event_s"] is not None]
+    return min(gaps) / s["dt_s"] if gaps else None
+
+
+def _status_note(data, key) -> str:
+    r = data["runs"].get(key)
+    if r is None or r["summary"] is None:
+        return "no data" + (f" ({r['message']})" if r and r["message"] else "")
+    if r["status"] == "stopped":
+        return f"stopped at t = {r['summary']['t_end_s']:.3f} s: {r['message']}"
+    return ""
+
+
+def _range(vals, fmt):
+    vals = [v for v in vals if v is not None]
+    if not vals:
+        return "-"
+    lo, hi = _n(min(vals), fmt), _n(max(vals), fmt)
+    return lo if lo == hi else f"{lo}-{hi}"
+
+
+CHAOS = ("Event counts of the fixed and relative rules are chaotic: a change of one ulp in the "
+         "kernels' arithmetic moves them by up to 15 % (the verdicts not); read them to two digits. "
+         "Periodic and baseline runs reproduce to the last digit.")
+
+
+# ---------------------------------------------------------------- the regions
+def region_provenance(data) -> str:
+    p = data["provenance"] or {}
+    commit = p.get("git_commit")
+    src = "no git checkout" if commit is None else f"commit {commit[:10]}" + (" + local changes" if p.get("git_dirty") else "")
+    vers = ", ".join(f"{k} {p.get(k) or '?'}" for k in ("jsbsim", "numpy", "numba", "llvmlite", "pandas"))
+    return (f"Generated by `{data['command']}` on {data['date']} from {src}: ptetc-fdm "
+            f"{p.get('package') or '?'}, Python {p.get('python') or '?'}, {vers} (the pins of "
+            f"constraints.txt). Do not edit by hand: the next `{data['command']}` rewrites it.")
+
+
+PAPER_ROWS = [("paper-matched", "analytic", "analytic"), ("paper-matched", "jsbsim", "matched"),
+              ("paper-standard", "jsbsim", "standard")]
+
+
+def region_paper_table(data) -> str:
+    head = ["plant", "trigger", "UAV 1 thrust", "UAV 1 surfaces", "UAV 2 T / delta", "UAV 3 T / delta",
+            "min gap (ms)", "band violations", "latest settling (s)", "max |V-V_d| after Tc (m/s)",
+            "max attitude error after Tc (deg)"]
+    rows = []
+    for group, plant, env in PAPER_ROWS:
+        for tr in C.TRIGGERS:
+            s = _summary(data, f"{group}/{plant}-ptetc-{tr}")
+            label = [PLANT_LABEL[plant, env], tr]
+            if s is None:
+                rows.append(label + ["-"] * 9)
+                continue
+            u1 = s["uavs"][0]["events"]
+            gap = _min_gap_steps(s)
+            rows.append(label + [f"{u1['thrust']['count']:,}", f"{u1['surfaces']['count']:,}",
+                                 _counts(s, 1), _counts(s, 2),
+                                 _n(None if gap is None else gap * s["dt_s"] * 1e3, ".3g"),
+                                 f"{s['team']['violations']:,}", _settling(s),
+                                 _n(s["team"]["max_abs_error_after_Tc"]["m/s"]),
+                                 _n(s["team"]["max_abs_error_after_Tc"]["deg"])])
+    lines = C._md_table(head, rows)
+    notes = [f"{PLANT_LABEL[p, e]}, {tr}: {_status_note(data, f'{g}/{p}-ptetc-{tr}')}"
+             for g, p, e in PAPER_ROWS for tr in C.TRIGGERS if _status_note(data, f"{g}/{p}-ptetc-{tr}")]
+    lines += [""] + (["Not completed: " + "; ".join(notes) + ".", ""] if notes else [])
+    lines.append(CHAOS)
+    return "\n".join(lines)
+
+
+def _fewer(s_rel, s_other) -> tuple[int, list[str]]:
+    """How many UAV-channel pairs have fewer events under s_rel, and the others."""
+    fewer, worse = 0, []
+    for u, v in zip(s_rel["uavs"], s_other["uavs"]):
+        for ch, sym in (("thrust", "T"), ("surfaces", "delta")):
+            a, o = u["events"][ch]["count"], v["events"][ch]["count"]
+            fewer += a < o
+            if a >= o:
+                worse.append(f"UAV {u['uav']} {sym} {a:,} against {o:,}")
+    return fewer, worse
+
+
+def region_paper_claims(data) -> str:
+    keys = [(PLANT_LABEL[p, e], f"{g}/{p}-ptetc-{tr}") for g, p, e in PAPER_ROWS for tr in C.TRIGGERS]
+    sums = [(lab, k, _summary(data, k)) for lab, k in keys]
+    have = [(lab, k, s) for lab, k, s in sums if s is not None]
+    viol = sum(s["team"]["violations"] for _, _, s in have)
+    out = [f"- **Constraint bands**: {viol:,} logged rows outside a band in the {len(have)} runs "
+           f"(the state is checked against its band at every step)."]
+    settled = [s["team"]["settling_time_s"] for _, _, s in have if s["team"]["settling_time_s"] is not None]
+    never = [f"{lab} {k.rsplit('-', 1)[1]} ({_never(s)})" for lab, k, s in have
+             if s["team"]["settling_time_s"] is None]
+    out.append(f"- **Prescribed-time consensus (Tc = 3 s, paper: within 0.6 s)**: every error is inside "
+               f"its settling band within {_range(settled, '.3f')} s and stays there to the end"
+               + (f", except in {'; '.join(never)}." if never else " in every run."))
+    parts = []
+    for group, plant, env in PAPER_ROWS:
+        rel, fix, per = (_summary(data, f"{group}/{plant}-ptetc-{tr}") for tr in ("relative", "fixed", "periodic"))
+        if rel is None or fix is None or per is None:
+            parts.append(f"{PLANT_LABEL[plant, env]}: no data")
+            continue
+        n_fix, worse = _fewer(rel, fix)
+        n_per, _ = _fewer(rel, per)
+        pairs = 2 * len(rel["uavs"])
+        parts.append(f"{PLANT_LABEL[plant, env]}: UAV 1 {_counts(rel, 0)} against {_counts(fix, 0)} fixed; "
+                     f"fewer than fixed for {n_fix} of {pairs} UAV-channel pairs"
+                     + (f" (not: {', '.join(worse)})" if worse else "")
+                     + f", fewer than periodic for {n_per} of {pairs}")
+    out.append("- **Fewer events than periodic and static triggering** (relative against fixed, "
+               "thrust / surfaces): " + "; ".join(parts) + ".")
+    gaps = [_min_gap_steps(s) for _, _, s in have]
+    out.append(f"- **No Zeno behaviour**: the smallest inter-event time is {_range(gaps, '.3g')} step "
+               f"in every run (a sampled loop can do neither better nor worse than one step); the "
+               f"share of one-step gaps is in each summary (`ptetc analyze`).")
+    jsb = [s for lab, k, s in have if "jsbsim" in k]
+    peak = [u["thrust_command_range_N"][1] for s in jsb for u in s["uavs"]]
+    low = [u["thrust_command_range_N"][0] for s in jsb for u in s["uavs"]]
+    if jsb:
+        out.append(f"- **Thrust** (JSBSim runs): the largest command of a UAV is "
+                   f"{_range([p / 1e3 for p in peak], '.2g')} kN, the smallest {_n(min(low), 'big')} N"
+                   + (" (reverse thrust)" if min(low) < 0 else "") + "; the paper has no thrust limit "
+                   "and neither has this code.")
+    return "\n".join(out)
+
+
+def region_as_written(data) -> str:
+    parts = []
+    for name, env in AS_WRITTEN_RUNS.items():
+        r = data["runs"][f"as-written/{name}"]
+        s = r["summary"]
+        if s is None:
+            parts.append(f"{env}: no data ({r['message']})")
+        elif r["status"] == "stopped":
+            parts.append(f"{env}: the run stops at t = {s['t_end_s']:.3f} s, \"{r['message']}\"")
+        else:
+            parts.append(f"{env}: completes the {s['t_end_s']:.0f} s without leaving a band; latest "
+                         f"settling {_settling(s)} s, max attitude error after Tc "
+                         f"{_n(s['team']['max_abs_error_after_Tc']['deg'])} deg, UAV 1 events {_counts(s, 0)}")
+    return "; ".join(parts) + "."
+
+
+def region_standard_periodic(data) -> str:
+    a = data["standard_periodic_elevator"]
+    s = _summary(data, "paper-standard/jsbsim-ptetc-periodic")
+    if a is None:
+        return ("In this run no UAV's elevator alternates sign every step to the end"
+                + ("" if s is None else f" (latest settling: {_settling(s)})") + ".")
+    first = ", ".join(f"{v:+.0f}" for v in a["first_deg"])
+    return (f"From t = {a['t_s']:.2f} s (V = {a['V_mps']:.1f} m/s) UAV {a['uav']}'s elevator alternates "
+            f"sign every step and grows ({first} deg ..., {a['last_deg']:,.0f} deg at {a['t_end_s']:.0f} s), "
+            f"pitch error {abs(a['final_pitch_error_deg']):.2g} deg at the end; latest settling: "
+            f"{_settling(s)}.")
+
+
+def _compare_rows(data, group, plants):
+    rows = []
+    for p in plants:
+        for law, tr in [("ptetc", t) for t in C.TRIGGERS] + [("baseline", "periodic")]:
+            s = _summary(data, f"{group}/{p}-{law}-{tr}")
+            rows.append((p, tr if law == "ptetc" else "baseline", law, s))
+    return rows
+
+
+def region_compare_paper(data) -> str:
+    head = ["plant", "trigger", "UAV 1 T / delta", "UAV 2 T / delta", "UAV 3 T / delta", "rows outside",
+            "latest settling (s)", "max err after Tc (m/s, deg)"]
+    rows = []
+    for p, tr, law, s in _compare_rows(data, "paper-matched", C.PLANTS):
+        if s is None:
+            rows.append([p, tr] + ["-"] * 6)
+            continue
+        err = s["team"]["max_abs_error_after_Tc"]
+        rows.append([p, tr, _counts(s, 0), _counts(s, 1), _counts(s, 2), f"{s['team']['violations']:,}",
+                     _settling(s), f"{_n(err['m/s'])}, {_n(err['deg'])}"])
+    lines = C._md_table(head, rows) + [""]
+    claims = data["claims"].get("paper-matched")
+    if claims:
+        names = [c["claim"] for c in claims[C.PLANTS[0]]]
+        lines += C._md_table(["claim (proposed: relative trigger)"] + [f"{p}: verdict" for p in C.PLANTS],
+                             [[n] + [f"**{claims[p][i]['verdict']}**" for p in C.PLANTS]
+                              for i, n in enumerate(names)]) + [""]
+    pt = [s for p, tr, law, s in _compare_rows(data, "paper-matched", C.PLANTS) if law == "ptetc" and s]
+    base = [s for p, tr, law, s in _compare_rows(data, "paper-matched", C.PLANTS) if law == "baseline" and s]
+    rel = [s for s in pt if s["trigger"] == "relative"]
+    if pt:
+        wm = [s["team"]["worst_margin"] for s in pt]
+        share = {p: [u["events"]["thrust"]["one_step_share"] for s in rel if s["plant"] == p for u in s["uavs"]]
+                 for p in C.PLANTS}
+        lines.append(
+            f"Prescribed-time runs: smallest band margins {_n(min(w['m/s'] for w in wm))} m/s and "
+            f"{_n(min(w['deg'] for w in wm))} deg; one-step gaps (relative, thrust) "
+            + ", ".join(f"{_range([100 * x for x in v if x is not None], '.2g')} % on {p}" for p, v in share.items())
+            + f"; peaks over the relative runs |Tx| {_range([u['peaks']['thrust_held_N'] for s in rel for u in s['uavs']], 'big')} N, "
+            f"|delta| {_range([u['peaks']['surface_held_deg'] for s in rel for u in s['uavs']], 'big')} deg, "
+            f"|w| {_range([u['peaks']['rate_degps'] for s in rel for u in s['uavs']], '.3g')} deg/s.")
+    if base:
+        err = lambda ss, unit: _range([s["team"]["max_abs_error_after_Tc"][unit] for s in ss], ".2g")  # noqa: E731
+        allr = pt + base
+        lines += ["", f"Baseline: settling {_range([s['team']['settling_time_s'] for s in base], '.3f')} s; "
+                  f"after Tc {err(base, 'm/s')} m/s and {err(base, 'deg')} deg (relative: {err(rel, 'm/s')} "
+                  f"m/s, {err(rel, 'deg')} deg; periodic: "
+                  f"{err([s for s in pt if s['trigger'] == 'periodic'], 'm/s')} m/s, "
+                  f"{err([s for s in pt if s['trigger'] == 'periodic'], 'deg')} deg); peak surface "
+                  f"{_range([u['peaks']['surface_held_deg'] for s in base for u in s['uavs']], '.3g')} deg "
+                  f"against the law's {_range([u['peaks']['surface_held_deg'] for s in pt for u in s['uavs']], 'big')} deg; "
+                  f"integrals over all {len(allr)} runs: |Tx| "
+                  f"{_range([u['effort']['thrust_Ns'] / 1e3 for s in allr for u in s['uavs']], '.3g')} kN s, |delta| "
+                  f"{_range([u['effort']['surfaces_deg_s'] for s in allr for u in s['uavs']], 'big')} deg s."]
+    lines += ["", CHAOS]
+    return "\n".join(lines)
+
+
+def region_compare_funnel(data) -> str:
+    head = ["plant", "controller", "rows outside", "worst margin (m/s, deg)", "latest settling (s)",
+            "peak |delta| (deg)"]
+    rows = []
+    for p in C.PLANTS:
+        pts = [_summary(data, f"funnel/{p}-ptetc-{tr}") for tr in C.TRIGGERS]
+        b = _summary(data, f"funnel/{p}-baseline-periodic")
+        if all(s is not None for s in pts):
+            rel = pts[-1]
+            rows.append([p, "prescribed-time, periodic / fixed / relative",
+                         " / ".join(f"{s['team']['violations']:,}" for s in pts),
+                         f"{_n(rel['team']['worst_margin']['m/s'], '.2g')}, "
+                         f"{_n(rel['team']['worst_margin']['deg'], '.2g')} (relative)",
+                         _range([s["team"]["settling_time_s"] for s in pts], ".3f"),
+                         _range([u["peaks"]["surface_held_deg"] for s in pts for u in s["uavs"]], "big")])
+        else:
+            rows.append([p, "prescribed-time"] + ["-"] * 4)
+        if b is not None:
+            bad = [f"{VAR_NAME[n]} of UAV {u['uav']} from {c['first_violation_s']:.2f} s" for u in b["uavs"]
+                   for n, c in u["constraints"].items() if c["violations"]]
+            rows.append([p, "baseline", f"{b['team']['violations']:,}" + (f" ({'; '.join(bad)})" if bad else ""),
+                         f"{_n(b['team']['worst_margin']['m/s'], '.2g')}, {_n(b['team']['worst_margin']['deg'], '.2g')}",
+                         _settling(b), _range([u["peaks"]["surface_held_deg"] for u in b["uavs"]], "big")])
+        else:
+            rows.append([p, "baseline"] + ["-"] * 4)
+    lines = C._md_table(head, rows) + [""]
+    claims = data["claims"].get("funnel")
+    if claims:
+        fix = {p: next(c["verdict"] for c in claims[p] if c["claim"].startswith("fewer events than static"))
+               for p in C.PLANTS}
+        lines.append("Fewer events under the relative rule than under the fixed one, per UAV-channel "
+                     "pair: " + "; ".join(f"{p} **{v}**" for p, v in fix.items()) + ".")
+    return "\n".join(lines)
+
+
+def _worst(report) -> dict:
+    return {n: max(u["states"][n]["delta_pct"] for u in report["uavs"]) for n in report["uavs"][0]["states"]}
+
+
+def _crosscheck_line(report) -> str:
+    if report is None:
+        return "no data"
+    w = _worst(report)
+    tols = sorted({s["tolerance_pct"] for u in report["uavs"] for s in u["states"].values()})
+    return ("Worst UAV, per state (delta%): " + ", ".join(f"{n.split('_')[0]} {v:.2g}" for n, v in w.items())
+            + f". Tolerance {tols[0]:g}" + (f" to {tols[-1]:g}" if len(tols) > 1 else "") + " %: "
+            + ("**PASS**." if report["pass"] else "**FAIL** (exit status 1)."))
+
+
+def region_crosscheck_matched(data) -> str:
+    return _crosscheck_line(data["crosscheck"]["matched"])
+
+
+def region_crosscheck_standard(data) -> str:
+    return _crosscheck_line(data["crosscheck"]["standard"])
+
+
+ATTRIBUTION_STATES = ("u_mps", "w_mps", "theta_rad", "q_radps", "V_mps", "alpha_rad", "z_m")
+
+
+def region_crosscheck_attribution(data) -> str:
+    rep = data["crosscheck"]["attribution"]
+    if rep is None:
+        return "no data"
+    head = ["JSBSim plant"] + [n.split("_")[0] for n in ATTRIBUTION_STATES]
+    rows = [[r["effect"]] + [f"{r['delta_pct'][n]:.2g}" for n in ATTRIBUTION_STATES] for r in rep["rows"]]
+    return "\n".join(C._md_table(head, rows))
+
+
+def region_readme_claims(data) -> str:
+    out = []
+    for group, what in (("paper-matched", "On the paper scenario"), ("funnel", "on `funnel.yaml`")):
+        claims = data["claims"].get(group)
+        if not claims:
+            out.append(f"{what}: no data")
+            continue
+        names = [c["claim"] for c in claims[C.PLANTS[0]]]
+        other = []
+        for i, name in enumerate(names):
+            verdicts = [f"{p}: {claims[p][i]['verdict']}" for p in C.PLANTS]
+            if any(not claims[p][i]["verdict"].startswith("holds") for p in C.PLANTS):
+                other.append(f"\"{name}\" ({', '.join(verdicts)})")
+        out.append(f"{what} every claim holds on both plants" + (" except " + "; ".join(other) if other else ""))
+    return "; ".join(out) + "."
+
+
+REGIONS = {
+    "provenance": region_provenance,
+    "paper-table": region_paper_table,
+    "paper-claims": region_paper_claims,
+    "as-written": region_as_written,
+    "standard-periodic": region_standard_periodic,
+    "compare-paper": region_compare_paper,
+    "compare-funnel": region_compare_funnel,
+    "crosscheck-matched": region_crosscheck_matched,
+    "crosscheck-standard": region_crosscheck_standard,
+    "crosscheck-attribution": region_crosscheck_attribution,
+    "readme-claims": region_readme_claims,
+}
+
+
+# ---------------------------------------------------------------- the docs
+def find_regions(text: str, path: str = "<text>") -> list[tuple[str, int, int]]:
+    """(name, start, end) of every region: text[start:end] is what lies between its begin
+    and end markers. Raises ConfigError for an unknown name, a nested, unclosed or
+    mismatched region."""
+    found, pos = [], 0
+    while (m := BEGIN.search(text, pos)) is not None:
+        name = m.group(1)
+        if name not in REGIONS:
+            raise ConfigError(path, f"results:begin {name}", f"unknown region (known: {', '.join(REGIONS)})")
+        e = END.search(text, m.end())
+        nxt = BEGIN.search(text, m.end())
+        if e is None or (nxt is not None and nxt.start() < e.start()):
+            raise ConfigError(path, f"results:begin {name}", "region not closed before the next one")
+        if e.group(1) != name:
+            raise ConfigError(path, f"results:end {e.group(1)}", f"closes region {name!r}")
+        found.append((name, m.end(), e.start()))
+        pos = e.end()
+    if len(END.findall(text)) != len(found):
+        raise ConfigError(path, "results:end", "an end marker without its begin marker")
+    return found
+
+
+def fill(text: str, rendered: dict[str, str], path: str = "<text>") -> str:
+    """The text with every region's content replaced by ``rendered[name]``."""
+    out, last = [], 0
+    for name, start, end in find_regions(text, path):
+        out += [text[last:start], "\n", rendered[name].strip("\n"), "\n"]
+        last = end
+    return "".join(out) + text[last:]
+
+
+def render(data: dict) -> dict[str, str]:
+    """Every region's markdown from a results.json dict."""
+    return {name: fn(data) for name, fn in REGIONS.items()}
+
+
+def update_docs(data: dict, files) -> list[str]:
+    """Rewrite the regions of each markdown file; returns the files that changed."""
+    rendered = render(data)
+    changed = []
+    for f in map(Path, files):
+        old = f.read_text()
+        new = fill(old, rendered, str(f))
+        if new != old:
+            f.write_text(new)
+            changed.append(str(f))
+    return changed
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m ptetc_fdm.studies.results", description=__doc__.split("\n")[0])
+    ap.add_argument("files", nargs="*", help="markdown files whose results regions to rewrite")
+    ap.add_argument("--out", default="runs/results", help="directory of the runs (default runs/results)")
+    ap.add_argument("--scenarios", default="scenarios", help="folder of paper.yaml, funnel.yaml, crosscheck.yaml")
+    ap.add_argument("--jobs", type=int, default=2, help="runs at a time (default 2)")
+    ap.add_argument("--render-only", action="store_true", help="no runs: render from the runs already in --out")
+    args = ap.parse_args(argv)
+    out = Path(args.out)
+    try:
+        for f in args.files:        # a malformed region is found before minutes of runs
+            if not Path(f).is_file():
+                raise ConfigError(f, "", "file not found")
+            find_regions(Path(f).read_text(), f)
+        if not args.render_only:
+            run_everything(Path(args.scenarios), out, args.jobs)
+        data = collect(out)
+        (out / RESULTS_FILE).write_text(json.dumps(data, indent=2) + "\n")
+        changed = update_docs(data, args.files)
+    except ConfigError as exc:
+        print(f"ptetc: error: {exc}", file=sys.stderr)
+        return 2
+    print(f"{out / RESULTS_FILE}; rewritten: {', '.join(changed) or 'nothing changed'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
