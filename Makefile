@@ -1,7 +1,7 @@
 # make demo:    the paper scenario on JSBSim (runs/paper/) and the plant cross-check (runs/crosscheck/)
 # make test:    the test suite
 # make results: every run the docs quote (runs/results/), then the generated regions of
-#               README.md and docs/*.md rewritten from them (a few minutes of CPU)
+#               README.md and docs/*.md rewritten from them and docs/figures copied
 # make lock:    re-resolve the dependencies and rewrite constraints.txt (the pinned versions)
 # Every install is pinned by constraints.txt (pip install -c).
 PYTHON ?= python3
@@ -26,7 +26,7 @@ test: $(STAMP)
 	$(BIN)/python -m pytest -q
 
 results: $(STAMP)
-	nice $(BIN)/python -m ptetc_fdm.studies.results --out runs/results README.md docs/*.md
+	nice $(BIN)/python -m ptetc_fdm.studies.results --out runs/results --figures docs/figures README.md docs/*.md
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench.py

@@ -1,6 +1,7 @@
 """`make results`: every run the documentation quotes, and the docs' generated regions.
 
-    python -m ptetc_fdm.studies.results --out runs/results README.md docs/*.md [--jobs 2] [--render-only]
+    python -m ptetc_fdm.studies.results --out runs/results [--figures docs/figures] README.md docs/*.md
+                                        [--jobs 2] [--render-only]
 
 The runs, each in its own directory under OUT (the usual run directories):
 
@@ -18,8 +19,9 @@ read from those directories) and, in each markdown file given, every region
     (generated)
     <!-- results:end NAME -->
 
-rewritten from results.json (the prose around stays as written). An unknown or unclosed
-region is an error (one line, exit status 2).
+(each marker alone on its line) rewritten from results.json (the prose around stays as written), and the docs' figures
+copied from the runs (--figures). An unknown or unclosed region is an error (one line,
+exit status 2).
 """
 
 from __future__ import annotations
@@ -48,11 +50,15 @@ GROUPS = {
 AS_WRITTEN = {"Tf_s": 1.0, "gain_cap": 0.0}
 AS_WRITTEN_RUNS = {"jsbsim-matched-relative": "matched", "jsbsim-standard-relative": "standard"}
 CROSSCHECKS = ("matched", "standard", "attribution")
+#: Figures of the docs (--figures DIR): file name -> its source under OUT.
+FIGURES = {"paper_jsbsim_errors.png": "paper-matched/figures/fig3_errors_jsbsim.png",
+           "funnel_analytic_states.png": "funnel/figures/fig3_states_analytic.png"}
 PLANT_LABEL = {("analytic", "analytic"): "analytic", ("jsbsim", "matched"): "JSBSim matched",
                ("jsbsim", "standard"): "JSBSim standard"}
 VAR_NAME = {"V": "speed", "phi": "roll", "theta": "pitch", "psi": "yaw"}
-BEGIN = re.compile(r"<!-- results:begin ([A-Za-z0-9_-]+) -->")
-END = re.compile(r"<!-- results:end ([A-Za-z0-9_-]+) -->")
+#: Region markers, each alone on its line (a marker quoted inside a line is prose).
+BEGIN = re.compile(r"^<!-- results:begin ([A-Za-z0-9_-]+) -->$", re.M)
+END = re.compile(r"^<!-- results:end ([A-Za-z0-9_-]+) -->$", re.M)
 
 
 # ---------------------------------------------------------------- the runs
@@ -344,8 +350,9 @@ def region_as_written(data) -> str:
         elif r["status"] == "stopped":
             parts.append(f"{env}: the run stops at t = {s['t_end_s']:.3f} s, \"{r['message']}\"")
         else:
-            parts.append(f"{env}: completes the {s['t_end_s']:.0f} s without leaving a band; latest "
-                         f"settling {_settling(s)} s, max attitude error after Tc "
+            st = _settling(s)
+            parts.append(f"{env}: completes the {s['t_end_s']:.3g} s without leaving a band; latest "
+                         f"settling {st}{'' if st.startswith('never') else ' s'}, max attitude error after Tc "
                          f"{_n(s['team']['max_abs_error_after_Tc']['deg'])} deg, UAV 1 events {_counts(s, 0)}")
     return "; ".join(parts) + "."
 
@@ -386,9 +393,9 @@ def region_compare_paper(data) -> str:
     lines = C._md_table(head, rows) + [""]
     claims = data["claims"].get("paper-matched")
     if claims:
-        names = [c["claim"] for c in claims[C.PLANTS[0]]]
-        lines += C._md_table(["claim (proposed: relative trigger)"] + [f"{p}: verdict" for p in C.PLANTS],
-                             [[n] + [f"**{claims[p][i]['verdict']}**" for p in C.PLANTS]
+        names = [c["claim"] for c in next(iter(claims.values()))]
+        lines += C._md_table(["claim (proposed: relative trigger)"] + [f"{p}: verdict" for p in claims],
+                             [[n] + [f"**{claims[p][i]['verdict']}**" for p in claims]
                               for i, n in enumerate(names)]) + [""]
     pt = [s for p, tr, law, s in _compare_rows(data, "paper-matched", C.PLANTS) if law == "ptetc" and s]
     base = [s for p, tr, law, s in _compare_rows(data, "paper-matched", C.PLANTS) if law == "baseline" and s]
@@ -423,7 +430,7 @@ def region_compare_paper(data) -> str:
 
 def region_compare_funnel(data) -> str:
     head = ["plant", "controller", "rows outside", "worst margin (m/s, deg)", "latest settling (s)",
-            "peak |delta| (deg)"]
+            "peak |delta| (deg)", "peak |Tx| (N)"]
     rows = []
     for p in C.PLANTS:
         pts = [_summary(data, f"funnel/{p}-ptetc-{tr}") for tr in C.TRIGGERS]
@@ -435,22 +442,24 @@ def region_compare_funnel(data) -> str:
                          f"{_n(rel['team']['worst_margin']['m/s'], '.2g')}, "
                          f"{_n(rel['team']['worst_margin']['deg'], '.2g')} (relative)",
                          _range([s["team"]["settling_time_s"] for s in pts], ".3f"),
-                         _range([u["peaks"]["surface_held_deg"] for s in pts for u in s["uavs"]], "big")])
+                         _range([u["peaks"]["surface_held_deg"] for s in pts for u in s["uavs"]], "big"),
+                         _range([u["peaks"]["thrust_held_N"] for s in pts for u in s["uavs"]], "big")])
         else:
-            rows.append([p, "prescribed-time"] + ["-"] * 4)
+            rows.append([p, "prescribed-time"] + ["-"] * 5)
         if b is not None:
             bad = [f"{VAR_NAME[n]} of UAV {u['uav']} from {c['first_violation_s']:.2f} s" for u in b["uavs"]
                    for n, c in u["constraints"].items() if c["violations"]]
             rows.append([p, "baseline", f"{b['team']['violations']:,}" + (f" ({'; '.join(bad)})" if bad else ""),
                          f"{_n(b['team']['worst_margin']['m/s'], '.2g')}, {_n(b['team']['worst_margin']['deg'], '.2g')}",
-                         _settling(b), _range([u["peaks"]["surface_held_deg"] for u in b["uavs"]], "big")])
+                         _settling(b), _range([u["peaks"]["surface_held_deg"] for u in b["uavs"]], "big"),
+                         _range([u["peaks"]["thrust_held_N"] for u in b["uavs"]], "big")])
         else:
-            rows.append([p, "baseline"] + ["-"] * 4)
+            rows.append([p, "baseline"] + ["-"] * 5)
     lines = C._md_table(head, rows) + [""]
     claims = data["claims"].get("funnel")
     if claims:
         fix = {p: next(c["verdict"] for c in claims[p] if c["claim"].startswith("fewer events than static"))
-               for p in C.PLANTS}
+               for p in claims}
         lines.append("Fewer events under the relative rule than under the fixed one, per UAV-channel "
                      "pair: " + "; ".join(f"{p} **{v}**" for p, v in fix.items()) + ".")
     return "\n".join(lines)
@@ -497,11 +506,11 @@ def region_readme_claims(data) -> str:
         if not claims:
             out.append(f"{what}: no data")
             continue
-        names = [c["claim"] for c in claims[C.PLANTS[0]]]
+        names = [c["claim"] for c in next(iter(claims.values()))]
         other = []
         for i, name in enumerate(names):
-            verdicts = [f"{p}: {claims[p][i]['verdict']}" for p in C.PLANTS]
-            if any(not claims[p][i]["verdict"].startswith("holds") for p in C.PLANTS):
+            verdicts = [f"{p}: {claims[p][i]['verdict']}" for p in claims]
+            if any(not claims[p][i]["verdict"].startswith("holds") for p in claims):
                 other.append(f"\"{name}\" ({', '.join(verdicts)})")
         out.append(f"{what} every claim holds on both plants" + (" except " + "; ".join(other) if other else ""))
     return "; ".join(out) + "."
@@ -572,12 +581,25 @@ def update_docs(data: dict, files) -> list[str]:
     return changed
 
 
+def copy_figures(out: Path, folder: Path) -> list[str]:
+    """Copy each figure of FIGURES that the runs made into ``folder``; returns those copied."""
+    import shutil
+
+    copied = []
+    for name, src in FIGURES.items():
+        if (Path(out) / src).is_file():
+            shutil.copyfile(Path(out) / src, folder / name)
+            copied.append(str(folder / name))
+    return copied
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m ptetc_fdm.studies.results", description=__doc__.split("\n")[0])
     ap.add_argument("files", nargs="*", help="markdown files whose results regions to rewrite")
     ap.add_argument("--out", default="runs/results", help="directory of the runs (default runs/results)")
     ap.add_argument("--scenarios", default="scenarios", help="folder of paper.yaml, funnel.yaml, crosscheck.yaml")
     ap.add_argument("--jobs", type=int, default=2, help="runs at a time (default 2)")
+    ap.add_argument("--figures", help="copy the docs' figures (FIGURES) from the runs into this folder")
     ap.add_argument("--render-only", action="store_true", help="no runs: render from the runs already in --out")
     args = ap.parse_args(argv)
     out = Path(args.out)
@@ -591,10 +613,12 @@ def main(argv: list[str] | None = None) -> int:
         data = collect(out)
         (out / RESULTS_FILE).write_text(json.dumps(data, indent=2) + "\n")
         changed = update_docs(data, args.files)
+        if args.figures:
+            changed += copy_figures(out, Path(args.figures))
     except ConfigError as exc:
         print(f"ptetc: error: {exc}", file=sys.stderr)
         return 2
-    print(f"{out / RESULTS_FILE}; rewritten: {', '.join(changed) or 'nothing changed'}")
+    print(f"{out / RESULTS_FILE}; rewritten: {', '.join(changed) or 'nothing'}")
     return 0
 
 
