@@ -19,9 +19,9 @@ read from those directories) and, in each markdown file given, every region
     (generated)
     <!-- results:end NAME -->
 
-(each marker alone on its line) rewritten from results.json (the prose around stays as written), and the docs' figures
-copied from the runs (--figures). An unknown or unclosed region is an error (one line,
-exit status 2).
+(each marker alone on its line) rewritten from results.json (the prose around stays as
+written), and the docs' figures copied from the runs (--figures). An unknown or unclosed
+region is an error (one line, exit status 2).
 """
 
 from __future__ import annotations
@@ -92,10 +92,9 @@ def tasks(scenarios: Path, out: Path) -> list[tuple]:
     longest), the five-second funnel runs last."""
     from ptetc_fdm.scenario import schema
 
-    paper = str(scenarios / "paper.yaml")
     runs = {group: [(C.run_one, (str(scenarios / name), spec, str(out / group / spec.name), env))
                     for spec in C.plan(plants)] for group, (name, env, plants) in GROUPS.items()}
-    written = as_written(schema.load(paper))
+    written = as_written(schema.load(scenarios / "paper.yaml"))
     slow = [t for g in ("paper-matched", "paper-standard") for t in runs[g] if t[1][1].plant == "jsbsim"]
     slow += [(C.run_one, (written, C.RunSpec(name, "jsbsim", "ptetc", "relative"),
                           str(out / "as-written" / name), env)) for name, env in AS_WRITTEN_RUNS.items()]
@@ -110,8 +109,8 @@ def run_everything(scenarios: Path, out: Path, jobs: int = 2) -> None:
     todo = tasks(scenarios, out)
     t0 = time.perf_counter()
     with ProcessPoolExecutor(max_workers=jobs, mp_context=get_context("spawn")) as pool:
-        futures = [(pool.submit(fn, *args), args) for fn, args in todo]
-        for i, (fut, args) in enumerate(futures, 1):
+        futures = [pool.submit(fn, *args) for fn, args in todo]
+        for i, fut in enumerate(futures, 1):
             res = fut.result()
             note = f" ({res['message']})" if res["message"] else ""
             print(f"[{i}/{len(todo)}, {time.perf_counter() - t0:.0f} s] {res['dir']}: {res['status']}{note}",

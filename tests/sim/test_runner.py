@@ -9,6 +9,7 @@ import yaml
 from ptetc_fdm.sim import runner
 from ptetc_fdm.scenario import schema as scenario
 from ptetc_fdm.cli import main
+from ptetc_fdm.provenance import provenance
 from ptetc_fdm.errors import ConfigError
 
 PAPER = yaml.safe_load(open("scenarios/paper.yaml"))
@@ -44,6 +45,7 @@ def test_short_run_writes_everything(tmp_path, capsys):
     assert (events.groupby(["uav", "channel"]).size() >= 1).all()
     summary = json.loads((out / "summary.json").read_text())
     assert summary["completed"] and summary["trigger"] == "relative"
+    assert json.loads((out / "meta.json").read_text())["provenance"] == provenance()
     u1 = summary["uavs"][0]
     assert u1["constraints"]["phi"]["violations"] == 0
     assert u1["tracking"]["V"]["settling_time_s"] is not None
