@@ -132,10 +132,12 @@ def _run(d: Path) -> dict:
             "summary": json.loads(summ.read_text()) if summ.is_file() else None}
 
 
-def elevator_alternation(run_dir: Path, uav: int, min_steps: int = 100) -> dict | None:
-    """Where the held elevator of ``uav`` starts alternating sign every step to the end of
-    the log (None if the last ``min_steps`` steps do not): time, speed, the first four
-    values and the last (deg), and the final pitch error (deg)."""
+def elevator_zigzag(run_dir: Path, uav: int, min_steps: int = 100, visible_deg: float = 1.0) -> dict | None:
+    """Where the held elevator of ``uav`` starts to zig-zag (its step-to-step change
+    alternates sign every step) to the end of the log; None if the last ``min_steps``
+    steps do not. Time and speed there; where a step first changes it by more than
+    ``visible_deg`` and four values from there (deg); the last value and step change
+    (deg); the final pitch error (deg)."""
     import numpy as np
     import pandas as pd
 
@@ -143,15 +145,17 @@ def elevator_alternation(run_dir: Path, uav: int, min_steps: int = 100) -> dict 
                                                      "de_held_rad"])
     rows = log[log["uav"] == uav]
     de = np.degrees(rows["de_held_rad"].to_numpy())
-    flips = np.sign(de[1:]) * np.sign(de[:-1]) < 0
-    steady = np.flatnonzero(~flips)
-    k0 = 0 if steady.size == 0 else steady[-1] + 1     # flips[k0:] all True: de[k0..] alternates
-    if flips.size - k0 < min_steps:
+    d = np.diff(de)
+    zig = d[1:] * d[:-1] < 0                 # zig[i]: de[i], de[i+1], de[i+2] go up-down or down-up
+    k0 = 0 if zig.all() else int(np.flatnonzero(~zig)[-1]) + 1
+    if zig.size - k0 < min_steps:
         return None
     t, v = rows["t_s"].to_numpy(), rows["V_mps"].to_numpy()
     err = np.degrees(rows["theta_rad"].to_numpy() - rows["theta_d_rad"].to_numpy())
-    return {"uav": uav, "t_s": float(t[k0]), "V_mps": float(v[k0]), "first_deg": de[k0:k0 + 4].tolist(),
-            "last_deg": float(de[-1]), "t_end_s": float(t[-1]), "final_pitch_error_deg": float(err[-1])}
+    k1 = k0 + int(np.argmax(np.abs(d[k0:]) > visible_deg))   # the first step of the zig-zag above it
+    return {"uav": uav, "t_s": float(t[k0]), "V_mps": float(v[k0]), "visible_t_s": float(t[k1]),
+            "visible_deg": de[k1:k1 + 4].tolist(), "last_deg": float(de[-1]), "last_step_deg": float(abs(d[-1])),
+            "t_end_s": float(t[-1]), "final_pitch_error_deg": float(err[-1])}
 
 
 def collect(out: Path) -> dict:
@@ -171,10 +175,10 @@ def collect(out: Path) -> dict:
         f = out / f"crosscheck-{kind}" / ("attribution.json" if kind == "attribution" else "crosscheck.json")
         cross[kind] = json.loads(f.read_text()) if f.is_file() else None
     periodic = out / "paper-standard" / "jsbsim-ptetc-periodic"
-    alternation = elevator_alternation(periodic, 2) if (periodic / "log.csv").is_file() else None
+    zigzag = elevator_zigzag(periodic, 2) if (periodic / "log.csv").is_file() else None
     prov = next((r["provenance"] for r in runs.values() if r["provenance"]), None)
     return {"command": COMMAND, "date": time.strftime("%Y-%m-%d", time.gmtime()), "provenance": prov,
-            "runs": runs, "claims": claims, "crosscheck": cross, "standard_periodic_elevator": alternation}
+            "runs": runs, "claims": claims, "crosscheck": cross, "standard_periodic_elevator": zigzag}
 
 
 # ---------------------------------------------------------------- formatting
@@ -329,12 +333,12 @@ def region_paper_claims(data) -> str:
                f"in every run (a sampled loop can do neither better nor worse than one step); the "
                f"share of one-step gaps is in each summary (`ptetc analyze`).")
     jsb = [s for lab, k, s in have if "jsbsim" in k]
-    peak = [u["thrust_command_range_N"][1] for s in jsb for u in s["uavs"]]
-    low = [u["thrust_command_range_N"][0] for s in jsb for u in s["uavs"]]
     if jsb:
-        out.append(f"- **Thrust** (JSBSim runs): the largest command of a UAV is "
-                   f"{_range([p / 1e3 for p in peak], '.2g')} kN, the smallest {_n(min(low), 'big')} N"
-                   + (" (reverse thrust)" if min(low) < 0 else "") + "; the paper has no thrust limit "
+        peak = [max(u["thrust_command_range_N"][1] for u in s["uavs"]) for s in jsb]
+        low = min(u["thrust_command_range_N"][0] for s in jsb for u in s["uavs"])
+        out.append(f"- **Thrust** (JSBSim runs): the largest thrust command of a run is "
+                   f"{_range([p / 1e3 for p in peak], '.2g')} kN, the smallest of all {_n(low, 'big')} N"
+                   + (" (reverse thrust)" if low < 0 else "") + "; the paper has no thrust limit "
                    "and neither has this code.")
     return "\n".join(out)
 
@@ -347,7 +351,7 @@ def region_as_written(data) -> str:
         if s is None:
             parts.append(f"{env}: no data ({r['message']})")
         elif r["status"] == "stopped":
-            parts.append(f"{env}: the run stops at t = {s['t_end_s']:.3f} s, \"{r['message']}\"")
+            parts.append(f"{env}: the run stops, \"{r['message']}\"")
         else:
             st = _settling(s)
             parts.append(f"{env}: completes the {s['t_end_s']:.3g} s without leaving a band; latest "
@@ -360,13 +364,14 @@ def region_standard_periodic(data) -> str:
     a = data["standard_periodic_elevator"]
     s = _summary(data, "paper-standard/jsbsim-ptetc-periodic")
     if a is None:
-        return ("In this run no UAV's elevator alternates sign every step to the end"
+        return ("In this run no UAV's elevator zig-zags step by step to the end"
                 + ("" if s is None else f" (latest settling: {_settling(s)})") + ".")
-    first = ", ".join(f"{v:+.0f}" for v in a["first_deg"])
-    return (f"From t = {a['t_s']:.2f} s (V = {a['V_mps']:.1f} m/s) UAV {a['uav']}'s elevator alternates "
-            f"sign every step and grows ({first} deg ..., {a['last_deg']:,.0f} deg at {a['t_end_s']:.0f} s), "
-            f"pitch error {abs(a['final_pitch_error_deg']):.2g} deg at the end; latest settling: "
-            f"{_settling(s)}.")
+    seen = ", ".join(f"{v:+.3g}" for v in a["visible_deg"])
+    return (f"From t = {a['t_s']:.2f} s (V = {a['V_mps']:.1f} m/s) to the end, UAV {a['uav']}'s elevator "
+            f"zig-zags (its change alternates sign every step); the zig-zag passes 1 deg a step at "
+            f"t = {a['visible_t_s']:.2f} s ({seen} deg ...) and reaches {a['last_step_deg']:,.0f} deg a step "
+            f"at {a['t_end_s']:.0f} s (elevator {a['last_deg']:,.0f} deg); pitch error "
+            f"{abs(a['final_pitch_error_deg']):.2g} deg at the end; latest settling: {_settling(s)}.")
 
 
 def _compare_rows(data, group, plants):

@@ -120,19 +120,26 @@ def test_committed_docs_regions_are_well_formed():
     assert names == set(R.REGIONS), f"regions in no doc: {set(R.REGIONS) - names}"
 
 
-def test_elevator_alternation(tmp_path):
-    """Found where the sign flips every step to the end; None when it does not persist."""
+def test_elevator_zigzag(tmp_path):
+    """Found where the step-to-step change starts alternating to the end (about a
+    non-zero trim, too); None when it does not last min_steps."""
+    import pandas as pd
+
     k = np.arange(400)
-    de = np.where(k < 250, 0.01, 0.02 * (1 + k / 100) * (-1.0) ** k)
+    de = 0.1 + np.where(k < 250, 0.001 * k, 0.25 + 0.002 * (1 + k / 100) * (-1.0) ** k)
     cols = {"t_s": k * 1e-3, "uav": 2, "V_mps": 50 + k * 0.01, "theta_rad": 0.01, "theta_d_rad": 0.0,
             "de_held_rad": de}
-    import pandas as pd
     pd.DataFrame(cols).to_csv(tmp_path / "log.csv", index=False)
-    a = R.elevator_alternation(tmp_path, 2)
-    assert a["t_s"] == pytest.approx(0.250) and a["V_mps"] == pytest.approx(52.5)
-    assert a["first_deg"] == pytest.approx(np.degrees(de[250:254]).tolist())
+    a = R.elevator_zigzag(tmp_path, 2)
+    assert a["t_s"] == pytest.approx(0.249) and a["V_mps"] == pytest.approx(52.49)
+    k1 = 249 + int(np.argmax(np.abs(np.degrees(np.diff(de[249:]))) > 0.5))
+    assert k1 > 249
+    a = R.elevator_zigzag(tmp_path, 2, visible_deg=0.5)
+    assert a["visible_t_s"] == pytest.approx(k1 * 1e-3)
+    assert a["visible_deg"] == pytest.approx(np.degrees(de[k1:k1 + 4]).tolist())
+    assert a["last_step_deg"] == pytest.approx(abs(np.degrees(de[-1] - de[-2])))
     assert a["final_pitch_error_deg"] == pytest.approx(np.degrees(0.01))
-    assert R.elevator_alternation(tmp_path, 2, min_steps=200) is None
+    assert R.elevator_zigzag(tmp_path, 2, min_steps=200) is None
 
 
 def test_as_written_changes_tf_and_the_cap_only():
