@@ -240,9 +240,10 @@ def _range(vals, fmt):
     return lo if lo == hi else f"{lo}-{hi}"
 
 
-CHAOS = ("Event counts of the fixed and relative rules are chaotic: a change of one ulp in the "
-         "kernels' arithmetic moves them by up to 15 % (the verdicts not); read them to two digits. "
-         "Periodic and baseline runs reproduce to the last digit.")
+CHAOS = ("Event counts of the fixed and relative rules are chaotic: a change in the last bits of the "
+         "arithmetic (another numpy, numba or CPU) moves them by a few percent, single UAV-channel pairs "
+         "by up to 40 % (docs/results.md); read them as approximate. Periodic and baseline runs "
+         "reproduce to the last digit.")
 
 
 # ---------------------------------------------------------------- the regions
