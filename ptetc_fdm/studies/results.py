@@ -217,10 +217,10 @@ def _settling(s) -> str:
     return f"never ({_never(s)})"
 
 
-def _min_gap_steps(s):
+def _min_gap_s(s):
     gaps = [u["events"][ch]["min_inter_event_s"] for u in s["uavs"] for ch in ("thrust", "surfaces")
             if u["events"][ch]["min_inter_event_s"] is not None]
-    return min(gaps) / s["dt_s"] if gaps else None
+    return min(gaps) if gaps else None
 
 
 def _status_note(data, key) -> str:
@@ -274,10 +274,10 @@ def region_paper_table(data) -> str:
                 rows.append(label + ["-"] * 9)
                 continue
             u1 = s["uavs"][0]["events"]
-            gap = _min_gap_steps(s)
+            gap = _min_gap_s(s)
             rows.append(label + [f"{u1['thrust']['count']:,}", f"{u1['surfaces']['count']:,}",
                                  _counts(s, 1), _counts(s, 2),
-                                 _n(None if gap is None else gap * s["dt_s"] * 1e3, ".3g"),
+                                 _n(None if gap is None else gap * 1e3, ".3g"),
                                  f"{s['team']['violations']:,}", _settling(s),
                                  _n(s["team"]["max_abs_error_after_Tc"]["m/s"]),
                                  _n(s["team"]["max_abs_error_after_Tc"]["deg"])])
@@ -329,7 +329,7 @@ def region_paper_claims(data) -> str:
                      + f", fewer than periodic for {n_per} of {pairs}")
     out.append("- **Fewer events than periodic and static triggering** (relative against fixed, "
                "thrust / surfaces): " + "; ".join(parts) + ".")
-    gaps = [_min_gap_steps(s) for _, _, s in have]
+    gaps = [_min_gap_s(s) / s["dt_s"] for _, _, s in have if _min_gap_s(s) is not None]
     out.append(f"- **No Zeno behaviour**: the smallest inter-event time is {_range(gaps, '.3g')} step "
                f"in every run (a sampled loop can do neither better nor worse than one step); the "
                f"share of one-step gaps is in each summary (`ptetc analyze`).")
@@ -587,14 +587,13 @@ def update_docs(data: dict, files) -> list[str]:
 
 
 def copy_figures(out: Path, folder: Path) -> list[str]:
-    """Copy each figure of FIGURES that the runs made into ``folder``; returns those copied."""
-    import shutil
-
+    """Copy each figure of FIGURES that the runs made into ``folder``; returns those that changed."""
     copied = []
     for name, src in FIGURES.items():
-        if (Path(out) / src).is_file():
-            shutil.copyfile(Path(out) / src, folder / name)
-            copied.append(str(folder / name))
+        src, dst = Path(out) / src, folder / name
+        if src.is_file() and (not dst.is_file() or dst.read_bytes() != src.read_bytes()):
+            dst.write_bytes(src.read_bytes())
+            copied.append(str(dst))
     return copied
 
 
