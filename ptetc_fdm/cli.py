@@ -127,6 +127,19 @@ def _validate(args) -> int:
     return 0
 
 
+def _scenarios(args) -> int:
+    from ptetc_fdm.data import shipped_dirs
+
+    for path in sorted(shipped_dirs("scenarios")[0].glob("*.yaml")):
+        print(path)
+    return 0
+
+
+def _aircraft_dir_option(p) -> None:
+    p.add_argument("--aircraft-dir", action="append", default=[], metavar="DIR",
+                   help="a folder of aircraft (<name>/coefficients.yaml), searched first; repeatable")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="ptetc", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -139,6 +152,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-plots", action="store_true", help="skip the overlay figures")
     p.add_argument("--attribute", action="store_true",
                    help="go from the matched to the standard environment one effect at a time")
+    _aircraft_dir_option(p)
     p.set_defaults(func=_crosscheck)
 
     p = sub.add_parser("run", help="fly a closed-loop scenario")
@@ -150,6 +164,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--controller", choices=("ptetc", "baseline"),
                    help="the law (default: the scenario's controller.law)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    _aircraft_dir_option(p)
     p.set_defaults(func=_run)
 
     p = sub.add_parser("analyze", help="a run's summary recomputed from its log.csv and events.csv")
@@ -182,18 +197,26 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--resume", action="store_true",
                    help="keep the runs already finished in --out (same scenario), run the others")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    _aircraft_dir_option(p)
     p.set_defaults(func=_compare)
 
     p = sub.add_parser("validate", help="check a scenario file")
     p.add_argument("scenario")
+    _aircraft_dir_option(p)
     p.set_defaults(func=_validate)
+
+    p = sub.add_parser("scenarios", help="list the scenario files shipped with the package")
+    p.set_defaults(func=_scenarios)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
+    from ptetc_fdm.aircraft.params import searching
+
     args = build_parser().parse_args(argv)
     try:
-        return args.func(args)
+        with searching(getattr(args, "aircraft_dir", [])):
+            return args.func(args)
     except ConfigError as exc:
         print(f"ptetc: error: {exc}", file=sys.stderr)
         return 2

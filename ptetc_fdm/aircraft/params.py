@@ -1,23 +1,33 @@
 """The aircraft coefficient table: one YAML file, read into typed parameters.
 
-The file ``aircraft/<name>/coefficients.yaml`` is the single source of the
-aircraft. The analytic plant and the controller's nominal model read it here;
+The file ``<name>/coefficients.yaml`` in an aircraft folder is the single source of
+the aircraft. The analytic plant and the controller's nominal model read it here;
 :mod:`ptetc_fdm.aircraft.jsbsim_xml` writes the JSBSim model from the same values.
+
+An aircraft is found by its name only (a folder name, never a path), in the folders
+of :func:`aircraft_dirs`: those the user names (``--aircraft-dir``, then
+``$PTETC_AIRCRAFT_PATH``), the project's ``aircraft/``, the installed package data.
 """
 
 from __future__ import annotations
 
+import contextlib
+import os
+import re
 from pathlib import Path
-from typing import NamedTuple
+from typing import Iterator, NamedTuple, Sequence
 
 import yaml
 
+from ptetc_fdm.data import PROJECT_ROOT, shipped_dirs
 from ptetc_fdm.errors import ConfigError
 
-#: The project's own aircraft folder (JSBSim root: ``<root>/aircraft/<name>``).
-PROJECT_ROOT = Path(__file__).resolve().parents[2]
+#: The source tree's aircraft folder (where jsbsim_xml writes the committed model).
 AIRCRAFT_DIR = PROJECT_ROOT / "aircraft"
 DEFAULT_AIRCRAFT = "ptetc_uav"
+#: Environment variable: more aircraft folders, os.pathsep-separated, searched first.
+AIRCRAFT_PATH_ENV = "PTETC_AIRCRAFT_PATH"
+_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]*")
 
 RATE_CONVENTIONS = ("per_rad_s", "nondimensional")
 
@@ -82,9 +92,66 @@ class AircraftParams(NamedTuple):
     nondim_rates: float
 
 
-def coefficient_file(name: str = DEFAULT_AIRCRAFT, aircraft_dir: Path = AIRCRAFT_DIR) -> Path:
-    """Path of an aircraft's coefficient table."""
-    return Path(aircraft_dir) / name / "coefficients.yaml"
+def aircraft_dirs() -> list[Path]:
+    """The folders searched for aircraft, in order.
+
+    Each entry of ``$PTETC_AIRCRAFT_PATH`` (``--aircraft-dir`` puts its folders in
+    front, :func:`searching`), then :func:`ptetc_fdm.data.shipped_dirs` ('aircraft').
+    Raises ConfigError when an entry of the variable is not a directory.
+    """
+    named = [Path(d).absolute() for d in os.environ.get(AIRCRAFT_PATH_ENV, "").split(os.pathsep) if d]
+    for d in named:
+        if not d.is_dir():
+            raise ConfigError(AIRCRAFT_PATH_ENV, "", f"entry {d} is not a directory")
+    return named + shipped_dirs("aircraft")
+
+
+@contextlib.contextmanager
+def searching(dirs: Sequence[str | Path]) -> Iterator[None]:
+    """Search ``dirs`` first for aircraft while the block runs (``--aircraft-dir``).
+
+    They go in front of ``$PTETC_AIRCRAFT_PATH`` for the block, so that processes
+    started in it (compare's workers) search them too. Raises ConfigError naming
+    ``--aircraft-dir`` for a folder that is not a directory.
+    """
+    for d in dirs:
+        if not Path(d).is_dir():
+            raise ConfigError("--aircraft-dir", "", f"{d} is not a directory")
+    before = os.environ.get(AIRCRAFT_PATH_ENV)
+    if dirs:
+        os.environ[AIRCRAFT_PATH_ENV] = os.pathsep.join(
+            [str(Path(d).absolute()) for d in dirs] + ([before] if before else []))
+    try:
+        yield
+    finally:
+        if before is None:
+            os.environ.pop(AIRCRAFT_PATH_ENV, None)
+        else:
+            os.environ[AIRCRAFT_PATH_ENV] = before
+
+
+def find_aircraft(name: str) -> Path:
+    """The folder ``<dir>/<name>`` holding the aircraft's coefficients.yaml.
+
+    ``name`` is a folder name (letters, digits, '_', '-', '.', not starting with
+    '.'), looked for in :func:`aircraft_dirs`. Raises ConfigError (field
+    'aircraft') for anything else, or when no folder holds it.
+    """
+    if not isinstance(name, str) or not _NAME.fullmatch(name):
+        raise ConfigError(name, "aircraft", "must be an aircraft name (a folder name: letters, digits, "
+                                            "'_', '-', '.'), not a path")
+    dirs = aircraft_dirs()
+    for d in dirs:
+        if (d / name / "coefficients.yaml").is_file():
+            return d / name
+    raise ConfigError(name, "aircraft", f"not found: no {name}/coefficients.yaml in "
+                      f"{', '.join(str(d) for d in dirs)} (more folders: --aircraft-dir or "
+                      f"{AIRCRAFT_PATH_ENV})")
+
+
+def coefficient_file(name: str = DEFAULT_AIRCRAFT) -> Path:
+    """Path of an aircraft's coefficient table (:func:`find_aircraft`)."""
+    return find_aircraft(name) / "coefficients.yaml"
 
 
 def load_table(path: Path) -> dict:

@@ -1,6 +1,7 @@
 """JSBSimPlant: N JSBSim FDMs (one FGFDMExec per UAV) behind the Plant interface.
 
-The aircraft is ``<root>/aircraft/<aircraft>/<aircraft>.xml``, written from the
+The aircraft is ``<aircraft>/<aircraft>.xml`` in the folder where
+:func:`ptetc_fdm.aircraft.params.find_aircraft` finds it, written from the
 coefficient table by :mod:`ptetc_fdm.aircraft.jsbsim_xml`. Inputs go in through the
 model's ``ptetc/*`` properties (SI), states come back through cached property
 nodes and are converted to SI in the layout of :mod:`ptetc_fdm.aircraft.model`.
@@ -60,7 +61,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from ptetc_fdm.aircraft.params import DEFAULT_AIRCRAFT, PROJECT_ROOT, AircraftParams
+from ptetc_fdm.aircraft.params import DEFAULT_AIRCRAFT, AircraftParams, find_aircraft
 from ptetc_fdm.errors import ConfigError
 from ptetc_fdm.jit import kernel
 from ptetc_fdm.aircraft.jsbsim_xml import (
@@ -149,8 +150,7 @@ class JSBSimPlant(Plant):
     input_delay_steps = 1
 
     def __init__(self, params: AircraftParams, n_uav: int, dt: float,
-                 environment: str = "matched", aircraft: str = DEFAULT_AIRCRAFT,
-                 root: str | Path = PROJECT_ROOT, *,
+                 environment: str = "matched", aircraft: str = DEFAULT_AIRCRAFT, *,
                  density: str | None = None, gravity: str | None = None,
                  rotation: bool | None = None,
                  integrators: Sequence | Mapping | None | str = "env",
@@ -198,31 +198,31 @@ class JSBSimPlant(Plant):
         self.longitude_rad = math.radians(longitude_deg)
 
         _silence_jsbsim()
-        root = Path(root)
-        model_xml = root / "aircraft" / aircraft / f"{aircraft}.xml"
+        model_xml = find_aircraft(aircraft) / f"{aircraft}.xml"
         wanted = render_aircraft_xml(params, name=aircraft)
         with tempfile.TemporaryDirectory(prefix="ptetc_jsbsim_") as tmp:
             tmp = Path(tmp)
             if model_xml.is_file() and _body(model_xml.read_text()) == _body(wanted):
-                load_root, self.model_source = root, str(model_xml)
+                load_dir, self.model_source = model_xml.parent.parent, str(model_xml)
             else:
                 # The committed model is not these parameters (e.g. another rate
                 # convention): fly a model generated from them instead.
                 gen = tmp / "aircraft" / aircraft / f"{aircraft}.xml"
                 gen.parent.mkdir(parents=True)
                 gen.write_text(wanted)
-                load_root, self.model_source = tmp, "generated from params"
+                load_dir, self.model_source = gen.parent.parent, "generated from params"
             planet = None
             if self.gravity == "flat" or not self.rotation:
                 planet = tmp / "planet.xml"
                 planet.write_text(self.planet_xml(planet_ref_altitude_m))
             self.fdms = []
+            path = str(load_dir)        # aircraft, engine and systems folder (no engine, no systems)
             for _ in range(self.n_uav):
-                fdm = jsbsim.FGFDMExec(str(load_root))
+                fdm = jsbsim.FGFDMExec(path)
                 fdm.set_debug_level(0)
                 if planet is not None and not fdm.load_planet(str(planet), False):
                     raise ConfigError(planet, "", "JSBSim could not load the planet")
-                if not fdm.load_model(aircraft):
+                if not fdm.load_model_with_paths(aircraft, path, path, path):
                     raise ConfigError(model_xml, "", "JSBSim could not load the aircraft")
                 fdm.set_dt(self.dt / substeps)
                 fdm.disable_output()        # no JSBSim output files: states are read from nodes

@@ -14,7 +14,7 @@ import numpy as np
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from ptetc_fdm.aircraft.params import AIRCRAFT_DIR, coefficient_file
+from ptetc_fdm.aircraft.params import find_aircraft
 from ptetc_fdm.errors import ConfigError
 
 DEG = math.pi / 180.0
@@ -277,8 +277,10 @@ class Scenario(_Strict):
     @field_validator("aircraft")
     @classmethod
     def _aircraft_exists(cls, name: str) -> str:
-        if not coefficient_file(name).is_file():
-            raise ValueError(f"aircraft folder {AIRCRAFT_DIR.name}/{name}/ with coefficients.yaml not found")
+        try:
+            find_aircraft(name)
+        except ConfigError as err:
+            raise ValueError(err.reason if err.field else str(err)) from None
         return name
 
     @model_validator(mode="after")
