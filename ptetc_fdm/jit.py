@@ -4,20 +4,31 @@
 Python/numpy (numba's own switch), which the tests use to check that the
 compiled and the pure paths agree.
 
-Caching. numba stores each compiled function in ``__pycache__`` next to its
-source file and, out of the box, reuses it as long as *that file* is
-unchanged: a kernel that calls kernels of other files (the closed-loop core
-calls the law, which calls the model) would keep running stale code after an
-edit of one of those files. The project's locator below stamps every cache
-entry of the package with the contents of all the kernel sources
-(:data:`KERNEL_SOURCES`), so an edit of any of them recompiles whatever
-depends on it (once; the next runs load from the cache again).
+Caching. numba stores each compiled function in a cache folder and, out of the
+box, reuses it as long as *that file* is unchanged: a kernel that calls kernels of
+other files (the closed-loop core calls the law, which calls the model) would keep
+running stale code after an edit of one of those files. The project's locator
+below keeps every kernel of the package in a folder named after a stamp of all the
+kernel sources (:data:`KERNEL_SOURCES`), ``numba-<stamp>``: an edit of any of them
+recompiles whatever depends on it (once; later runs load from the cache again),
+and an index written by an older layout of the package is never read (numba
+pickles argument types by module path, and reading its index after a module moved
+fails inside numba). Older stamp folders beside the new one are removed.
+
+Where (:func:`cache_dir`): the first writable of ``$NUMBA_CACHE_DIR`` (when set),
+``__pycache__`` beside the source, and the user cache
+(``$XDG_CACHE_HOME``, else ``~/.cache``, then ``ptetc-fdm/numba``), with one line on
+stderr when it is not the first; with none writable (a read-only install and no
+home) the kernels compile in memory on every run, also with one line on stderr.
 """
 
 from __future__ import annotations
 
 import hashlib
 import os
+import shutil
+import sys
+import tempfile
 
 import numba
 
@@ -60,6 +71,94 @@ def sources_stamp() -> str:
     return _stamp_memo[key]
 
 
+#: Prefix of the cache folders, ``numba-<stamp>``.
+STAMP_PREFIX = "numba-"
+
+_chosen: dict = {}
+_noticed = False
+
+
+def in_package(py_file: str) -> bool:
+    """Whether a source file belongs to this package (its kernels use :func:`cache_dir`)."""
+    return os.path.abspath(py_file).startswith(PACKAGE_DIR + os.sep)
+
+
+def user_cache_dir() -> str | None:
+    """``$XDG_CACHE_HOME/ptetc-fdm/numba`` (else ``~/.cache/...``); None without a home."""
+    base = os.environ.get("XDG_CACHE_HOME", "")
+    if not os.path.isabs(base):
+        home = os.path.expanduser("~")
+        if not os.path.isabs(home):
+            return None
+        base = os.path.join(home, ".cache")
+    return os.path.join(base, "ptetc-fdm", "numba")
+
+
+def _writable(path: str) -> bool:
+    """Whether files can be made in ``path`` (created if missing)."""
+    try:
+        os.makedirs(path, exist_ok=True)
+        tempfile.TemporaryFile(dir=path).close()
+    except OSError:
+        return False
+    return True
+
+
+def cache_dir(py_file: str) -> str | None:
+    """The folder caching the kernels of a package source file, or None (uncached).
+
+    The first writable of ``$NUMBA_CACHE_DIR/<dir>``, ``__pycache__`` beside the file
+    and ``user_cache_dir()/<dir>`` (``<dir>``: the file's folder name and a hash of
+    its path, as numba names it), each with ``numba-<stamp>`` appended. Chosen once
+    per folder and stamp; prints one line on stderr the first time the choice is not
+    the first folder, or none.
+    """
+    src = os.path.dirname(os.path.abspath(py_file))
+    stamp = sources_stamp()
+    if (src, stamp) not in _chosen:
+        _chosen[src, stamp] = _choose(src, STAMP_PREFIX + stamp[:16])
+    return _chosen[src, stamp]
+
+
+def _choose(src: str, name: str) -> str | None:
+    sub = f"{os.path.basename(src)}_{hashlib.sha1(src.encode()).hexdigest()}"
+    user = user_cache_dir()
+    bases = ([os.path.join(numba.config.CACHE_DIR, sub)] if numba.config.CACHE_DIR else []) + \
+        [os.path.join(src, "__pycache__")] + ([os.path.join(user, sub)] if user else [])
+    for base in bases:
+        path = os.path.join(base, name)
+        new = not os.path.isdir(path)
+        if _writable(path):
+            if new:
+                _prune(base, name)
+            if base != bases[0]:
+                _notice(f"cannot write the numba cache in {bases[0]}; caching in {base}")
+            return path
+    _notice(f"no writable numba cache ({', '.join(bases)}); the kernels compile in memory on every run")
+    return None
+
+
+def _prune(base: str, keep: str) -> None:
+    """Remove the cache folders of older stamps (and numba files of the flat layout before them)."""
+    for entry in os.listdir(base):
+        path = os.path.join(base, entry)
+        if entry.startswith(STAMP_PREFIX) and entry != keep:
+            shutil.rmtree(path, ignore_errors=True)
+        elif entry.endswith((".nbi", ".nbc")):
+            try:
+                os.remove(path)
+            except OSError:
+                pass
+
+
+def _notice(line: str) -> None:
+    """Print one line on stderr, the first time only (one per process)."""
+    global _noticed
+    if not _noticed:
+        _noticed = True
+        print(f"ptetc: note: {line}", file=sys.stderr)
+
+
 def _install_locator() -> None:
     """Put the project's cache locator in front of numba's own (package files only)."""
     try:
@@ -70,18 +169,17 @@ def _install_locator() -> None:
         return
 
     class ProjectCacheLocator(base):
-        """numba's in-tree locator, stamped with all the kernel sources."""
+        """numba's in-tree locator, caching in the folder :func:`cache_dir` chooses."""
 
-        def get_source_stamp(self):
-            return (super().get_source_stamp(), sources_stamp())
+        def __init__(self, py_func, py_file):
+            super().__init__(py_func, py_file)
+            self._cache_path = cache_dir(py_file)
 
         @classmethod
         def from_function(cls, py_func, py_file):
-            if numba.config.CACHE_DIR:            # the user's cache directory wins
+            if not in_package(py_file) or cache_dir(py_file) is None:
                 return None
-            if not os.path.abspath(py_file).startswith(PACKAGE_DIR + os.sep):
-                return None
-            return super().from_function(py_func, py_file)
+            return cls(py_func, py_file)
 
     if not any(getattr(c, "__name__", "") == "ProjectCacheLocator" for c in impl._locator_classes):
         impl._locator_classes.insert(0, ProjectCacheLocator)
@@ -91,7 +189,7 @@ _install_locator()
 
 
 def kernel(func=None, *, inline: bool = False):
-    """Compile ``func`` in nopython mode, cached across processes.
+    """Compile ``func`` in nopython mode, cached across processes (:func:`cache_dir`).
 
     ``error_model="numpy"``: a float division by zero gives inf or nan, as the
     same expression on numpy arrays does, instead of raising. ``inline=True``
@@ -102,7 +200,9 @@ def kernel(func=None, *, inline: bool = False):
     (docs/performance.md).
     """
     def compile(f):
-        return numba.njit(cache=True, nogil=True, error_model="numpy",
+        file = f.__code__.co_filename
+        cache = numba.config.DISABLE_JIT or not in_package(file) or cache_dir(file) is not None
+        return numba.njit(cache=cache, nogil=True, error_model="numpy",
                           inline="always" if inline else "never")(f)
     return compile if func is None else compile(func)
 
