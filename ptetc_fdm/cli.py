@@ -128,9 +128,9 @@ def _validate(args) -> int:
 
 
 def _scenarios(args) -> int:
-    from ptetc_fdm.data import shipped_dirs
+    from ptetc_fdm.data import data_path
 
-    for path in sorted(shipped_dirs("scenarios")[0].glob("*.yaml")):
+    for path in sorted(data_path("scenarios").glob("*.yaml")):
         print(path)
     return 0
 
