@@ -46,28 +46,51 @@ def _run(args) -> int:
     return 0
 
 
+def _positive_option(name: str, value: float | None) -> float | None:
+    """An option that must be a finite number > 0 (argparse's float takes 'nan', 'inf')."""
+    import math
+
+    if value is not None and not (math.isfinite(value) and value > 0):
+        raise ConfigError(name, "", f"must be a finite number > 0, got {value:g}")
+    return value
+
+
+def _check_run_format(path) -> None:
+    """A run directory's CSV headers are those the runner writes."""
+    from ptetc_fdm.analysis.summary import check_columns
+    from ptetc_fdm.sim.runner import EVENT_COLUMNS, LOG_HEADER
+
+    check_columns(path, LOG_HEADER, EVENT_COLUMNS)
+
+
 def _analyze(args) -> int:
     import json
 
-    from ptetc_fdm.analysis.summary import compare_with_file, format_summary, run_dir, summarize
+    import numpy as np
+
+    from ptetc_fdm.analysis.summary import SUMMARY_FILE, compare_with_file, format_summary, run_dir, summarize
 
     path = Path(args.run)
-    if not path.exists():
-        raise ConfigError(path, "", "no such run directory or log.csv")
-    bands = {k: v for k, v in (("m/s", args.settle_speed), ("deg", args.settle_angle)) if v is not None}
-    try:
+    bands = {k: v for k, v in (("m/s", _positive_option("--settle-speed", args.settle_speed)),
+                               ("deg", _positive_option("--settle-angle", args.settle_angle))) if v is not None}
+    _positive_option("--tc", args.tc)
+    _check_run_format(path)
+    with np.errstate(all="ignore"):     # inf - inf in a damaged log: NaN, reported as null
         summary = summarize(path, settle_bands=bands or None, prescribed_time_s=args.tc)
-    except FileNotFoundError as exc:
-        raise ConfigError(path, "", str(exc)) from None
+    # summary.json is read (and a damaged one refused) before anything is printed
+    state = None if args.write or (args.json and not args.check) else compare_with_file(summary, path)
     if args.json:
-        print(json.dumps(summary, indent=2))
+        print(json.dumps(summary, indent=2, allow_nan=False))
     else:
         print(format_summary(summary))
     if args.write:
-        (run_dir(path) / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-        print(f"wrote {run_dir(path)}/summary.json")
+        target = run_dir(path) / SUMMARY_FILE
+        try:
+            target.write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n")
+        except OSError as exc:
+            raise ConfigError(target, "", exc.strerror or type(exc).__name__) from None
+        print(f"wrote {target}")
         return 0
-    state = compare_with_file(summary, path)
     if not args.json:
         print(f"\nsummary.json: {state}" + (" (recomputed with other settings or from other logs)"
                                              if state == "differs" else ""))
@@ -75,13 +98,14 @@ def _analyze(args) -> int:
 
 
 def _plot(args) -> int:
+    import numpy as np
+
     from ptetc_fdm.analysis.summary import run_dir
     from ptetc_fdm.analysis.plots import plot_runs
 
     dirs = [run_dir(Path(r)) for r in args.runs]
     for d in dirs:
-        if not (d / "log.csv").is_file() or not (d / "events.csv").is_file():
-            raise ConfigError(d, "", "not a run directory (log.csv and events.csv needed)")
+        _check_run_format(d)
     if args.out:
         out = Path(args.out)
     elif len(dirs) == 1:
@@ -91,7 +115,11 @@ def _plot(args) -> int:
     labels = args.labels.split(",") if args.labels else None
     if labels is not None and len(labels) != len(dirs):
         raise ConfigError("--labels", "", f"{len(labels)} labels for {len(dirs)} runs")
-    files = plot_runs(dirs, out, labels)
+    try:
+        with np.errstate(all="ignore"):     # non-finite values of a stopped run are drawn as gaps
+            files = plot_runs(dirs, out, labels)
+    except OSError as exc:
+        raise ConfigError(exc.filename or out, "", exc.strerror or type(exc).__name__) from None
     print("wrote " + ", ".join(str(f) for f in files))
     return 0
 

@@ -3,8 +3,9 @@
 `ptetc run` writes its CSVs and then calls :func:`summarize` on them, so
 `ptetc analyze` on the same directory reproduces summary.json exactly, for a
 complete run and for one that stopped part-way. meta.json supplies what the
-CSVs cannot (names, the settling bands, Tc, whether the run completed); without
-it the summary is still computed, with the fallbacks of :func:`read_run`.
+CSVs cannot (names, the settling bands, Tc, whether the run completed); a
+directory without it is an incomplete run (killed, or still running) and is
+refused, as is any damaged file (:mod:`ptetc_fdm.analysis.files`).
 
 Every number is a plain float, int or None (never NaN), so the summary is valid
 JSON and equal to itself after a round trip. Definitions (docs/analysis.md):
@@ -31,6 +32,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ptetc_fdm.analysis import files
+from ptetc_fdm.errors import ConfigError
+from ptetc_fdm.plants import OBS_NAMES
+
 RAD2DEG = 180.0 / np.pi
 #: Tracked variables: (name, state column, reference column, display unit factor, unit).
 TRACKED = (
@@ -42,41 +47,60 @@ TRACKED = (
 CHANNELS = ("thrust", "surfaces")
 SURFACES = (("aileron", "da"), ("elevator", "de"), ("rudder", "dr"))
 SUMMARY_FILE = "summary.json"
-#: Used when a run directory has no meta.json.
-DEFAULT_SETTLE_BANDS = {"m/s": 0.5, "deg": 0.5}
-DEFAULT_TC_S = 3.0
+#: The columns of log.csv a summary reads (sim.runner.LOG_HEADER has them all, and more).
+LOG_REQUIRED = (("t_s", "uav") + OBS_NAMES + tuple(ref for _, _, ref, _, _ in TRACKED)
+                + tuple(f"{name}_{side}_{col.split('_')[-1]}" for name, col, *_ in TRACKED for side in ("lo", "hi"))
+                + ("Tx_held_N", "T_cmd_N") + tuple(f"{s}_{kind}_rad" for kind in ("held", "cmd") for _, s in SURFACES))
+#: The columns of events.csv a summary reads (sim.runner.EVENT_COLUMNS has them all).
+EVENT_REQUIRED = ("t_s", "uav", "channel")
+#: The top-level keys of every summary (summary.json is checked for them).
+SUMMARY_KEYS = ("scenario", "plant", "environment", "trigger", "controller", "completed", "stop_reason",
+                "t_end_s", "dt_s", "log_every", "settle_bands", "prescribed_time_s", "uavs", "team")
 
 
 def run_dir(path: Path) -> Path:
-    """The run directory of a directory or of a log.csv inside it."""
+    """The run directory of a directory or of a file inside it (log.csv, meta.json, ...)."""
     path = Path(path)
-    return path.parent if path.is_file() or path.suffix == ".csv" else path
+    return path.parent if path.is_file() or path.suffix in (".csv", ".json") else path
+
+
+def run_files(run: Path) -> tuple[Path, Path, dict]:
+    """log.csv and events.csv of a run directory (or of a file's folder) and its checked
+    meta.json; ConfigError for a missing directory, an incomplete run, a missing file."""
+    run = run_dir(run)
+    if not run.is_dir():
+        raise ConfigError(run, "", "no such run directory" if not run.exists() else "not a directory")
+    meta = files.read_meta(run)
+    for name in ("log.csv", "events.csv"):
+        if not (run / name).is_file():
+            raise ConfigError(run / name, "", "not found (the run directory is incomplete)")
+    return run / "log.csv", run / "events.csv", meta
+
+
+def check_columns(run: Path, log_columns, event_columns) -> None:
+    """The headers of log.csv and events.csv against the writer's column tuples
+    (sim.runner.LOG_HEADER, EVENT_COLUMNS): same names in the same order."""
+    for path, expected in zip(run_files(run)[:2], (log_columns, event_columns)):
+        files.check_columns(path, files.read_header(path)[0], expected)
 
 
 def read_run(run: Path, settle_bands: dict | None = None,
              prescribed_time_s: float | None = None) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
-    """log.csv, events.csv and meta.json of a run directory (or of log.csv's folder).
+    """log.csv, events.csv and meta.json of a run directory (or of log.csv's folder), checked.
 
-    Without meta.json: names 'unknown', dt and log_every from the log's time column,
-    ``completed`` None (unknown), settling bands and Tc from the arguments or
-    DEFAULT_SETTLE_BANDS, DEFAULT_TC_S. Given arguments override meta.json
-    (``settle_bands`` may give one unit only: {'m/s': 0.2})."""
-    run = run_dir(run)
-    for name in ("log.csv", "events.csv"):
-        if not (run / name).is_file():
-            raise FileNotFoundError(f"{run / name}: not found (is {run} a run directory?)")
-    log = pd.read_csv(run / "log.csv")
-    events = pd.read_csv(run / "events.csv")
-    meta_file = run / "meta.json"
-    if meta_file.is_file():
-        meta = json.loads(meta_file.read_text())
-    else:
-        t = np.unique(log["t_s"].to_numpy())
-        step = float(np.median(np.diff(t))) if t.size > 1 else None
-        meta = {"scenario": "unknown", "plant": "unknown", "environment": "unknown",
-                "trigger": "unknown", "controller": "unknown", "completed": None,
-                "stop_reason": None, "dt_s": step, "log_every": 1,
-                "settle_bands": dict(DEFAULT_SETTLE_BANDS), "prescribed_time_s": DEFAULT_TC_S}
+    Raises ConfigError (file, line or column, reason) for an incomplete run or a damaged
+    file. Given arguments override meta.json (``settle_bands`` may give one unit only:
+    {'m/s': 0.2})."""
+    log_path, events_path, meta = run_files(run)
+    log = files.read_csv(log_path, required=LOG_REQUIRED)
+    if log.empty:
+        raise ConfigError(log_path, "", "no data rows (header only)")
+    files.check_log_rows(log_path, log)
+    files.check_log_end(log_path, float(log["t_s"].iloc[-1]), meta)
+    log["uav"] = log["uav"].astype(np.int64)
+    events = files.read_csv(events_path, required=EVENT_REQUIRED, text=("channel",), blank_ok=True)
+    files.check_event_rows(events_path, events, int(log["uav"].max()), CHANNELS)
+    events["uav"] = events["uav"].astype(np.int64)
     if settle_bands:
         meta["settle_bands"] = {**meta["settle_bands"], **settle_bands}
     if prescribed_time_s is not None:
@@ -270,12 +294,17 @@ def write_summary(run: Path) -> dict:
     return summary
 
 
+def read_summary(run: Path) -> dict:
+    """A run's summary.json, checked (a JSON object with SUMMARY_KEYS)."""
+    return files.read_summary(run_dir(run) / SUMMARY_FILE, SUMMARY_KEYS)
+
+
 def compare_with_file(summary: dict, run: Path) -> str:
-    """'identical', 'differs' or 'absent': the summary against the run's summary.json."""
-    path = run_dir(run) / SUMMARY_FILE
-    if not path.is_file():
+    """'identical', 'differs' or 'absent': the summary against the run's summary.json
+    (ConfigError if that file is damaged)."""
+    if not (run_dir(run) / SUMMARY_FILE).exists():
         return "absent"
-    return "identical" if json.loads(path.read_text()) == summary else "differs"
+    return "identical" if read_summary(run) == summary else "differs"
 
 
 # ---------------------------------------------------------------- the table

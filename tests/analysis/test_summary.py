@@ -119,21 +119,25 @@ def test_settling_and_gap_definitions():
         {"a": None, "b": [1.5, 2], "c": None}
 
 
-def test_analyze_without_meta_json_uses_the_fallbacks(runs, tmp_path, capsys):
-    d = tmp_path / "bare"
+def test_a_run_without_meta_json_is_incomplete(runs, tmp_path, capsys):
+    """A killed run (log.csv and events.csv, no meta.json) is never summarized as a run."""
+    d = tmp_path / "killed"
     d.mkdir()
     for name in ("log.csv", "events.csv"):
         shutil.copy(runs["ptetc"] / name, d / name)
-    s = A.summarize(d)
-    assert s["plant"] == "unknown" and s["completed"] is None
-    assert s["dt_s"] == pytest.approx(0.001)
-    assert s["settle_bands"] == A.DEFAULT_SETTLE_BANDS
-    assert main(["analyze", str(d), "--settle-angle", "0.1", "--tc", "0.1"]) == 0
-    assert "summary.json: absent" in capsys.readouterr().out
+    assert main(["analyze", str(d)]) == 2
+    assert main(["plot", str(d / "log.csv")]) == 2
+    out, err = capsys.readouterr()
+    assert out == ""
+    assert err.splitlines() == [f"ptetc: error: {d}: incomplete run (no meta.json): killed or still running?"] * 2
+
+
+def test_options_override_meta_json(runs, capsys):
     tight = A.summarize(runs["ptetc"], settle_bands={"deg": 0.001}, prescribed_time_s=0.1)
     assert tight["settle_bands"] == {"m/s": 0.5, "deg": 0.001}
     assert tight["uavs"][1]["tracking"]["phi"]["max_abs_error_after_Tc"] is not None
     assert main(["analyze", str(runs["ptetc"]), "--tc", "0.1", "--check"]) == 1
+    assert "summary.json: differs" in capsys.readouterr().out
 
 
 def test_analyze_bad_path_is_one_line_error(tmp_path, capsys):
