@@ -43,37 +43,72 @@ def run_open_loop(plant: Plant, x0: np.ndarray, thrust: np.ndarray, surfaces: np
     return obs
 
 
+#: What a null delta_pct / max_abs_diff in crosscheck.json means (strict JSON has no NaN).
+NULL_MEANS = "not finite: a plant's state went NaN or infinite (a FAIL; see first_nonfinite_s)"
+
+
 def nesc_delta_pct(u: np.ndarray, u_ref: np.ndarray) -> np.ndarray:
-    """NESC check-case metric along axis 0: 100 max|u - u_ref| / max|u_ref|."""
-    scale = np.max(np.abs(u_ref), axis=0)
-    diff = np.max(np.abs(u - u_ref), axis=0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(scale > 0, 100.0 * diff / scale, np.where(diff > 0, np.inf, 0.0))
+    """NESC check-case metric along axis 0: 100 max|u - u_ref| / max|u_ref|; NaN where
+    either series has a non-finite value (a NaN scale must not read as a zero difference)."""
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        scale = np.max(np.abs(u_ref), axis=0)
+        diff = np.max(np.abs(u - u_ref), axis=0)
+        delta = np.where(scale > 0, 100.0 * diff / scale, np.where(diff > 0, np.inf, 0.0))
+    finite = np.all(np.isfinite(u), axis=0) & np.all(np.isfinite(u_ref), axis=0)
+    return np.where(finite, delta, np.nan)
 
 
 def compare(obs: np.ndarray, obs_ref: np.ndarray, tolerance_pct: float,
-            per_state_pct: dict[str, float]) -> list[dict]:
-    """Per UAV, per state: max |difference|, delta% and pass/fail. Angles unwrapped."""
+            per_state_pct: dict[str, float], t: np.ndarray | None = None,
+            labels: tuple[str, str] = ("jsbsim", "analytic")) -> list[dict]:
+    """Per UAV, per state: max |difference|, delta% and pass/fail. Angles unwrapped.
+
+    A state that is not finite somewhere fails (delta% NaN) with the first such time
+    (``t``: the times of axis 0; the index without it) and the plants (``labels``) at fault."""
     a, r = obs.copy(), obs_ref.copy()
     for name in ANGLE_COLUMNS:
         j = OBS_NAMES.index(name)
         a[:, :, j] = np.unwrap(a[:, :, j], axis=0)
         r[:, :, j] = np.unwrap(r[:, :, j], axis=0)
-    max_abs = np.max(np.abs(a - r), axis=0)
+    with np.errstate(invalid="ignore", over="ignore"):
+        max_abs = np.max(np.abs(a - r), axis=0)
     delta = nesc_delta_pct(a, r)
+    bad = (~np.isfinite(obs), ~np.isfinite(obs_ref))
+    either = bad[0] | bad[1]
+    first = np.argmax(either, axis=0)
+    t = np.arange(obs.shape[0], dtype=float) if t is None else np.asarray(t, dtype=float)
     result = []
     for i in range(obs.shape[1]):
         states = {}
         for j, name in enumerate(OBS_NAMES):
             tol = per_state_pct.get(name, tolerance_pct)
+            finite = not either[:, i, j].any()
+            k = int(first[i, j])
             states[name] = {
-                "max_abs_diff": float(max_abs[i, j]),
+                "max_abs_diff": float(max_abs[i, j]) if finite else float("nan"),
                 "delta_pct": float(delta[i, j]),
                 "tolerance_pct": tol,
-                "pass": bool(delta[i, j] <= tol),
+                "pass": bool(finite and delta[i, j] <= tol),
+                "finite": finite,
+                "first_nonfinite_s": None if finite else float(t[k]),
+                "nonfinite_in": [lab for lab, b in zip(labels, bad) if not finite and b[k, i, j]],
             }
         result.append({"uav": i + 1, "states": states})
     return result
+
+
+def nonfinite(uavs: list[dict]) -> list[str]:
+    """'UAV i state: not finite from t = ... s (plant)' for every state that went non-finite."""
+    return [f"UAV {u['uav']} {name}: not finite from t = {s['first_nonfinite_s']:.6g} s "
+            f"({', '.join(s['nonfinite_in'])})"
+            for u in uavs for name, s in u["states"].items() if not s["finite"]]
+
+
+def write_json(path: Path, report: dict) -> None:
+    """Strict JSON: non-finite numbers written as null (NULL_MEANS says so in the file)."""
+    from ptetc_fdm.analysis.summary import clean
+
+    path.write_text(json.dumps(clean({**report, "null_means": NULL_MEANS}), indent=2, allow_nan=False) + "\n")
 
 
 #: Effects separating the matched from the standard environment, added one at a
@@ -124,7 +159,7 @@ def crosscheck(scenario: Scenario, out: Path, environment: str | None = None,
            "jsbsim": _fly(jsb, scenario, delay, out / "jsbsim.csv")}
     t, n, dt = scenario.time_grid(), scenario.n_uav, scenario.dt_s
     uavs = compare(obs["jsbsim"], obs["analytic"], scenario.crosscheck.tolerance_pct,
-                   scenario.crosscheck.per_state_pct)
+                   scenario.crosscheck.per_state_pct, t)
     report = {
         "scenario": scenario.name,
         "source": scenario.source,
@@ -137,7 +172,7 @@ def crosscheck(scenario: Scenario, out: Path, environment: str | None = None,
         "pass": all(s["pass"] for u in uavs for s in u["states"].values()),
         "uavs": uavs,
     }
-    (out / "crosscheck.json").write_text(json.dumps(report, indent=2) + "\n")
+    write_json(out / "crosscheck.json", report)
     if plot:
         from ptetc_fdm.analysis.plots import plot_crosscheck
         for i in range(n):
@@ -159,10 +194,11 @@ def attribute(scenario: Scenario, out: Path) -> dict:
             ref = _fly(analytic, scenario, jsb.input_delay_steps, None)
         obs = _fly(jsb, scenario, jsb.input_delay_steps, None)
         uavs = compare(obs, ref, scenario.crosscheck.tolerance_pct, scenario.crosscheck.per_state_pct)
-        worst = {name: max(u["states"][name]["delta_pct"] for u in uavs) for name in OBS_NAMES}
+        # np.max: NaN (not finite) wins over any number, whatever the UAV order
+        worst = {name: float(np.max([u["states"][name]["delta_pct"] for u in uavs])) for name in OBS_NAMES}
         rows.append({"effect": label, "jsbsim_options": options, "delta_pct": worst})
     report = {"scenario": scenario.name, "reference": "analytic", "rows": rows}
-    (out / "attribution.json").write_text(json.dumps(report, indent=2) + "\n")
+    write_json(out / "attribution.json", report)
     return report
 
 
@@ -186,5 +222,6 @@ def format_table(report: dict) -> str:
             s = u["states"][name]
             cells.append(f"{s['delta_pct']:>15.4g}{' ' if s['pass'] else '!'}")
         lines.append(f"{name:<11}" + "".join(cells))
-    lines.append("PASS" if report["pass"] else "FAIL: states marked ! exceed their tolerance")
+    lines += nonfinite(uavs)
+    lines.append("PASS" if report["pass"] else "FAIL: states marked ! exceed their tolerance or are not finite")
     return "\n".join(lines)

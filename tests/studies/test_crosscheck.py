@@ -67,3 +67,54 @@ def test_crosscheck_exit_1_over_tolerance(tmp_path):
     scen.write_text(text)
     assert main(["crosscheck", str(scen), "--out", str(tmp_path / "out"), "--no-plots"]) == 1
     assert (tmp_path / "out" / "crosscheck.json").is_file()
+
+
+def test_a_non_finite_state_fails_with_its_first_time():
+    k, n = 20, 2
+    t = np.arange(k) * 0.01
+    ref = np.ones((k, n, len(OBS_NAMES)))
+    other = ref.copy()
+    p = OBS_NAMES.index("p_radps")
+    other[7:, 1, p] = np.nan
+    ref[12, 0, 0] = np.inf
+    out = compare(other, ref, 100.0, {}, t)
+    s = out[1]["states"]["p_radps"]
+    assert not s["pass"] and not s["finite"] and np.isnan(s["delta_pct"])
+    assert s["first_nonfinite_s"] == t[7] and s["nonfinite_in"] == ["jsbsim"]
+    s = out[0]["states"]["x_m"]
+    assert not s["pass"] and s["first_nonfinite_s"] == t[12] and s["nonfinite_in"] == ["analytic"]
+    assert sum(not st["pass"] for u in out for st in u["states"].values()) == 2
+
+
+def test_all_nan_is_a_fail_not_a_zero_difference():
+    nan = np.full((5, 1, len(OBS_NAMES)), np.nan)
+    assert np.isnan(nesc_delta_pct(nan, nan)).all()
+    out = compare(nan, nan, 0.1, {})[0]["states"]
+    assert not any(s["pass"] for s in out.values())
+
+
+def test_non_finite_crosscheck_exits_1_with_strict_json(tmp_path, capsys, monkeypatch):
+    """Every result NaN (both plants, from t = 0): FAIL naming state, UAV and time; the JSON
+    has null where the numbers are not finite and says what null means."""
+    import json
+
+    from ptetc_fdm.cli import main
+    from ptetc_fdm.studies import crosscheck as X
+
+    def nan_fly(plant, scenario, delay, csv):
+        plant.close()
+        return np.full((scenario.n_steps + 1, scenario.n_uav, len(OBS_NAMES)), np.nan)
+
+    monkeypatch.setattr(X, "_fly", nan_fly)
+    assert main(["crosscheck", "scenarios/crosscheck.yaml", "--out", str(tmp_path), "--no-plots"]) == 1
+    out = capsys.readouterr().out
+    assert "UAV 1 x_m: not finite from t = 0 s (jsbsim, analytic)" in out
+    assert "PASS" not in out and "FAIL" in out
+
+    def refuse(token):
+        raise AssertionError(f"{token} in crosscheck.json")
+    report = json.loads((tmp_path / "crosscheck.json").read_text(), parse_constant=refuse)
+    assert report["pass"] is False and "not finite" in report["null_means"]
+    states = [s for u in report["uavs"] for s in u["states"].values()]
+    assert states and all(s["delta_pct"] is None and s["max_abs_diff"] is None and not s["pass"]
+                          and s["first_nonfinite_s"] == 0.0 for s in states)
