@@ -141,6 +141,11 @@ def _compare(args) -> int:
                      resume=args.resume)
     print(format_claims(report))
     print(f"wrote {out}/{REPORT_FILE}, report.csv, report.json, figures/ and one directory per run")
+    not_run = [r["name"] for r in report["runs"] if r["status"] == "not run"]
+    if not_run:
+        print(f"ptetc: interrupted; the report covers the finished runs (not run: {', '.join(not_run)})",
+              file=sys.stderr)
+        return 130
     failed = [r["name"] for r in report["runs"] if r["status"] == "failed"]
     if failed:
         print(f"ptetc: failed runs: {', '.join(failed)}", file=sys.stderr)

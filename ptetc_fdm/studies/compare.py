@@ -16,21 +16,30 @@ run in parallel processes, then a report from the run directories alone
 
 A run that stops (SimulationStopped) still has its logs and summary and enters
 the report as 'stopped'; a run that fails otherwise is recorded with its error
-and the others go on. See docs/analysis.md for every definition.
+and the others go on. A worker process that dies (killed, out of memory) fails
+only its own run, after one retry in a fresh process; Ctrl-C terminates the
+workers and the report covers what finished (the rest 'not run'). See
+docs/analysis.md for every definition.
 """
 
 from __future__ import annotations
 
 import csv
 import json
+import shutil
+import signal
 import time
 import traceback
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from multiprocessing import get_context
+from multiprocessing.connection import wait
 from pathlib import Path
 from typing import NamedTuple
 
-from ptetc_fdm.analysis.summary import SUMMARY_FILE, summarize
+import numpy as np
+
+from ptetc_fdm.analysis.files import read_meta
+from ptetc_fdm.analysis.summary import SUMMARY_FILE, read_summary, run_files, summarize
+from ptetc_fdm.errors import ConfigError
 
 PLANTS = ("analytic", "jsbsim")
 TRIGGERS = ("periodic", "fixed", "relative")
@@ -40,7 +49,6 @@ TRIGGER_NAMES = {"periodic": "periodic (Controller 1)", "fixed": "static / fixed
                  "relative": "relative (proposed)"}
 PAPER_CONSENSUS_S = 0.6
 REPORT_FILE, CSV_FILE = "report.md", "report.csv"
-RUN_FILES = ("log.csv", "events.csv", "meta.json", SUMMARY_FILE)
 
 
 class RunSpec(NamedTuple):
@@ -58,8 +66,13 @@ def plan(plants=PLANTS) -> list[RunSpec]:
     return runs
 
 
+def _result(spec: RunSpec, out, status: str, message: str = "", wall_s: float | None = None) -> dict:
+    return {"name": spec.name, "plant": spec.plant, "law": spec.law, "trigger": spec.trigger,
+            "dir": str(out), "status": status, "message": message, "wall_s": wall_s}
+
+
 def run_one(scenario, spec: RunSpec, out: str, environment: str | None = None) -> dict:
-    """One run into ``out``; never raises. ``scenario`` is a path or a Scenario.
+    """One run into ``out`` (cleared first); never raises. ``scenario`` is a path or a Scenario.
 
     Returns {name, plant, law, trigger, dir, status ('completed' | 'stopped' | 'failed'),
     message, wall_s}."""
@@ -68,11 +81,10 @@ def run_one(scenario, spec: RunSpec, out: str, environment: str | None = None) -
     from ptetc_fdm.errors import SimulationStopped
 
     t0 = time.perf_counter()
-    res = {"name": spec.name, "plant": spec.plant, "law": spec.law, "trigger": spec.trigger,
-           "dir": str(out), "status": "completed", "message": ""}
-    for name in RUN_FILES:      # a stale run of an earlier comparison must not be reported
-        (Path(out) / name).unlink(missing_ok=True)
+    res = _result(spec, out, "completed")
     try:
+        if Path(out).exists():      # a stale run of an earlier comparison must not be reported
+            shutil.rmtree(out)
         scen = sc.load(scenario) if isinstance(scenario, (str, Path)) else scenario
         setup = runner.build(scen, plant=spec.plant, trigger=spec.trigger,
                              environment=environment, law=spec.law)
@@ -89,99 +101,170 @@ def run_one(scenario, spec: RunSpec, out: str, environment: str | None = None) -
 
 def _reusable(d: Path, scen, spec: RunSpec, environment: str | None) -> bool:
     """Whether run directory d holds a finished run (completed or stopped) of this scenario
-    and run spec."""
+    and run spec: a sound meta.json and summary.json (anything damaged: run it again)."""
     try:
-        meta = json.loads((d / "meta.json").read_text())
-    except (OSError, ValueError):
+        _, _, meta = run_files(d)
+        read_summary(d)
+    except ConfigError:
         return False
     env = "analytic" if spec.plant == "analytic" else (environment or scen.environment)
-    return ((d / SUMMARY_FILE).is_file() and meta.get("scenario") == scen.name
-            and meta.get("duration_s") == scen.duration_s and meta.get("dt_s") == scen.dt_s
-            and (meta.get("plant"), meta.get("controller"), meta.get("trigger"), meta.get("environment"))
+    return (meta["scenario"] == scen.name and meta.get("duration_s") == scen.duration_s
+            and meta["dt_s"] == scen.dt_s
+            and (meta["plant"], meta["controller"], meta["trigger"], meta["environment"])
             == (spec.plant, spec.law, spec.trigger, env))
+
+
+def _worker(conn, run, args) -> None:
+    """A worker process: one run, its result sent back. Ctrl-C is the parent's to handle
+    (it stops the comparison and terminates the workers)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        result = run(*args)
+    except Exception as exc:  # noqa: BLE001 - run_one never raises; a stand-in might
+        result = _result(args[1], args[2], "failed", f"{type(exc).__name__}: {exc}")
+    conn.send(result)
+    conn.close()
+
+
+def _death(exitcode) -> str:
+    if exitcode is not None and exitcode < 0:
+        try:
+            return f"killed by {signal.Signals(-exitcode).name}"
+        except ValueError:
+            pass
+    return f"exit status {exitcode}"
+
+
+def _run_in_processes(specs, run_args, jobs: int, report) -> None:
+    """Every spec in its own spawned process, ``jobs`` at a time; ``report(spec, result,
+    note)`` for each. A process that dies without a result (killed, out of memory) fails
+    only its own run, which is retried once in a fresh process. Ctrl-C: the runs not
+    started stay so, the running ones are terminated."""
+    ctx = get_context("spawn")
+    queue, active, deaths = list(specs), {}, {}
+    try:
+        while queue or active:
+            while queue and len(active) < jobs:
+                spec = queue.pop(0)
+                recv, send = ctx.Pipe(duplex=False)
+                proc = ctx.Process(target=_worker, args=(send, run_one, run_args(spec)), daemon=True)
+                active[recv] = (proc, spec)
+                proc.start()
+                send.close()            # the child holds the only write end: its death is EOF here
+            for recv in wait(list(active)):
+                proc, spec = active.pop(recv)
+                try:
+                    result = recv.recv()
+                except EOFError:
+                    result = None
+                recv.close()
+                proc.join()
+                if result is None:
+                    deaths[spec.name] = deaths.get(spec.name, 0) + 1
+                    why = f"worker process died ({_death(proc.exitcode)})"
+                    if deaths[spec.name] < 2:
+                        report(spec, None, why + "; retrying in a fresh process")
+                        queue.insert(0, spec)
+                        continue
+                    result = _result(spec, run_args(spec)[2], "failed", why + " twice")
+                elif spec.name in deaths:
+                    result["message"] = (result["message"] + " " if result["message"] else "") + \
+                        "(retried: the first worker process died)"
+                report(spec, result, "")
+    except KeyboardInterrupt:
+        for proc, _ in active.values():
+            proc.terminate()
+        for proc, _ in active.values():
+            proc.join(10)
+            if proc.is_alive():
+                proc.kill()
+                proc.join()
 
 
 def run_all(scenario, out: Path, jobs: int = 2, environment: str | None = None,
             plants=PLANTS, progress: bool = True, resume: bool = False) -> list[dict]:
-    """Every run of :func:`plan`, ``jobs`` at a time in separate processes (jobs = 1: in
-    this process, one after the other), with a progress bar; results in plan order.
+    """Every run of :func:`plan`, ``jobs`` at a time, each in its own process (jobs = 1:
+    in this process, one after the other), with a progress bar; results in plan order.
     ``resume``: keep the runs already finished in ``out`` (same scenario name, duration
-    and step), run the others."""
+    and step; a damaged or incomplete directory is run again), run the others. Ctrl-C
+    stops promptly: the runs not finished are returned with status 'not run'."""
     from tqdm import tqdm
 
     from ptetc_fdm.scenario import schema as sc
     out = Path(out)
-    specs = plan(plants)
+    out.mkdir(parents=True, exist_ok=True)
+    all_specs = plan(plants)
     results: dict[str, dict] = {}
     if resume:
         scen = sc.load(scenario) if isinstance(scenario, (str, Path)) else scenario
-        kept = [s for s in specs if _reusable(out / s.name, scen, s, environment)]
+        kept = {s.name for s in all_specs if _reusable(out / s.name, scen, s, environment)}
         for r in results_from_dirs(out, plants):
-            if r["name"] in {s.name for s in kept}:
+            if r["name"] in kept:
                 r["message"] = (r["message"] + " " if r["message"] else "") + "(kept from an earlier run)"
                 results[r["name"]] = r
-        specs_to_run = [s for s in specs if s.name not in results]
-    else:
-        specs_to_run = specs
-    all_specs, specs = specs, specs_to_run
+    specs = [s for s in all_specs if s.name not in results]
     bar = tqdm(total=len(specs), unit="run", desc="compare", disable=not progress)
+
+    def report(spec, r, note):
+        if r is None:
+            bar.write(f"  {spec.name}: {note}")
+            return
+        results[spec.name] = r
+        bar.write(f"  {spec.name}: {r['status']}" + (f" ({r['message']})" if r["message"] else "")
+                  + (f" [{r['wall_s']:.0f} s]" if r.get("wall_s") else ""))
+        bar.update(1)
+
     try:
         if jobs <= 1:
             for s in specs:
                 bar.set_postfix_str(s.name)
-                results[s.name] = run_one(scenario, s, str(out / s.name), environment)
-                bar.update(1)
+                try:
+                    report(s, run_one(scenario, s, str(out / s.name), environment), "")
+                except KeyboardInterrupt:
+                    break
         else:
-            with ProcessPoolExecutor(max_workers=jobs, mp_context=get_context("spawn")) as pool:
-                futures = {pool.submit(run_one, scenario, s, str(out / s.name), environment): s
-                           for s in specs}
-                for fut in as_completed(futures):
-                    s = futures[fut]
-                    try:
-                        results[s.name] = fut.result()
-                    except Exception as exc:  # noqa: BLE001 - a worker died
-                        results[s.name] = {"name": s.name, "plant": s.plant, "law": s.law,
-                                           "trigger": s.trigger, "dir": str(out / s.name),
-                                           "status": "failed", "wall_s": None,
-                                           "message": f"{type(exc).__name__}: {exc}"}
-                    r = results[s.name]
-                    bar.write(f"  {s.name}: {r['status']}" + (f" ({r['message']})" if r["message"] else "")
-                              + (f" [{r['wall_s']:.0f} s]" if r.get("wall_s") else ""))
-                    bar.update(1)
+            _run_in_processes(specs, lambda s: (scenario, s, str(out / s.name), environment), jobs, report)
     finally:
         bar.close()
-    return [results[s.name] for s in all_specs]
+    return [results.get(s.name) or _result(s, out / s.name, "not run", "interrupted (Ctrl-C) before it finished")
+            for s in all_specs]
 
 
 def results_from_dirs(out: Path, plants=PLANTS) -> list[dict]:
     """The runs of :func:`plan` as found in ``out`` (no running): status from each
-    directory's meta.json ('failed' where there is none)."""
+    directory's meta.json ('failed' where it is missing or damaged)."""
     results = []
     for s in plan(plants):
         d = Path(out) / s.name
-        r = {"name": s.name, "plant": s.plant, "law": s.law, "trigger": s.trigger, "dir": str(d),
-             "status": "failed", "message": "no run directory with meta.json", "wall_s": None}
-        if (d / "meta.json").is_file():
-            meta = json.loads((d / "meta.json").read_text())
-            r["status"] = "completed" if meta.get("completed") else "stopped"
-            r["message"] = meta.get("stop_reason") or ""
-        results.append(r)
+        try:
+            meta = read_meta(d)
+            results.append(_result(s, d, "completed" if meta["completed"] else "stopped",
+                                   meta["stop_reason"] or ""))
+        except ConfigError as exc:
+            results.append(_result(s, d, "failed", str(exc)))
     return results
 
 
 def load_summaries(results: list[dict]) -> list[dict]:
     """Each result with its run's summary (summary.json, else recomputed from the CSVs,
-    else None)."""
+    else None with the reason in its message); none for a run not run."""
     for r in results:
         d = Path(r["dir"])
         r["summary"] = None
-        if (d / SUMMARY_FILE).is_file():
-            r["summary"] = json.loads((d / SUMMARY_FILE).read_text())
-        elif (d / "log.csv").is_file() and (d / "events.csv").is_file():
-            try:
+        if r["status"] == "not run":
+            continue
+        try:
+            r["summary"] = read_summary(d)
+            continue
+        except ConfigError as exc:
+            damaged = (d / SUMMARY_FILE).exists() and str(exc)
+        try:
+            with np.errstate(all="ignore"):
                 r["summary"] = summarize(d)
-            except Exception as exc:  # noqa: BLE001
-                r["message"] += f"; summary failed: {exc}"
+            if damaged:
+                r["message"] += f"; {damaged}: recomputed from the logs"
+        except ConfigError as exc:
+            r["message"] += ("; " if r["message"] else "") + f"no summary: {exc}"
     return results
 
 
@@ -294,7 +377,7 @@ def _violations(s) -> list[str]:
 
 
 def _stopped_note(r):
-    if r is None:
+    if r is None or r["status"] == "not run":
         return "not run"
     if r["status"] == "failed" or r.get("summary") is None:
         return f"failed: {r['message']}"
@@ -486,7 +569,11 @@ def make_figures(out: Path, results: list[dict], plants) -> list[tuple[str, str]
         if r is None or r.get("summary") is None:
             return None
         if r["name"] not in cache:
-            cache[r["name"]] = read_run(r["dir"])
+            try:
+                cache[r["name"]] = read_run(r["dir"])
+            except ConfigError as exc:       # logs damaged after their summary was written
+                cache[r["name"]] = None
+                r["message"] += ("; " if r["message"] else "") + f"no figures: {exc}"
         return cache[r["name"]]
 
     meta0 = next((data(r)[2] for r in results if data(r) is not None), None)

@@ -3,6 +3,7 @@ summaries, the claims, and failures recorded without stopping the others."""
 
 import csv
 import json
+import os
 import re
 from pathlib import Path
 
@@ -172,3 +173,87 @@ def test_bad_input_to_compare(tmp_path, capsys):
     assert main(["compare", "scenarios/paper.yaml", "--plants", "xplane", "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert err.count("ptetc: error:") == 2
+
+
+# ---------------------------------------------------------------- faults
+def test_a_killed_worker_fails_only_its_own_run(tmp_path, monkeypatch):
+    """SIGKILL from inside a run: that run is retried once in a fresh process, fails if
+    killed again; the runs beside it are neither failed nor run twice."""
+    from tests.studies import workers
+
+    monkeypatch.setattr(C, "run_one", workers.killing)
+    out = tmp_path / "cmp"
+    res = C.run_all(short_scenario(tmp_path, "paper.yaml", 0.2), out, jobs=2, plants=("analytic",),
+                    progress=False)
+    assert {r["name"]: (r["status"], r["message"]) for r in res} == {
+        "analytic-ptetc-periodic": ("completed", "attempt 1"),
+        "analytic-ptetc-fixed": ("failed", "worker process died (killed by SIGKILL) twice"),
+        "analytic-ptetc-relative": ("completed", "attempt 2 (retried: the first worker process died)"),
+        "analytic-baseline-periodic": ("completed", "attempt 1")}
+    assert {p.name: p.read_text() for p in out.glob("*.attempts")} == {
+        "analytic-ptetc-periodic.attempts": "1", "analytic-ptetc-fixed.attempts": "2",
+        "analytic-ptetc-relative.attempts": "2", "analytic-baseline-periodic.attempts": "1"}
+
+
+def test_ctrl_c_terminates_the_workers_and_reports_what_finished(tmp_path, monkeypatch, capsys):
+    """Ctrl-C (a KeyboardInterrupt in the parent while it waits, the periodic run done and
+    two workers hanging): workers terminated, the rest 'not run', the report written, exit 130."""
+    from tests.studies import workers
+
+    out = tmp_path / "cmp"
+    real_wait = C.wait
+    calls = []
+
+    def interrupted_wait(conns):
+        calls.append(len(conns))
+        if len(calls) == 2:
+            while len(list(out.glob("*.pid"))) < 2:      # both hanging workers are running
+                real_wait(conns, timeout=0.05)
+            raise KeyboardInterrupt
+        return real_wait(conns)
+
+    monkeypatch.setattr(C, "run_one", workers.hanging)
+    monkeypatch.setattr(C, "wait", interrupted_wait)
+    scen = short_scenario(tmp_path, "paper.yaml", 0.2)
+    assert main(["compare", str(scen), "--out", str(out), "--plants", "analytic", "--quiet"]) == 130
+    err = capsys.readouterr().err
+    assert err.startswith("ptetc: interrupted; the report covers the finished runs (not run: ")
+    report = json.loads((out / "report.json").read_text())
+    assert {r["name"]: r["status"] for r in report["runs"]} == {
+        "analytic-ptetc-periodic": "completed", "analytic-ptetc-fixed": "not run",
+        "analytic-ptetc-relative": "not run", "analytic-baseline-periodic": "not run"}
+    pids = [int(p.read_text()) for p in out.glob("*.pid")]
+    assert len(pids) == 2
+    for pid in pids:
+        with pytest.raises(ProcessLookupError):      # terminated and reaped
+            os.kill(pid, 0)
+    assert "| not run |" in (out / "report.md").read_text()
+
+
+def test_resume_reruns_damaged_and_incomplete_directories(tmp_path, monkeypatch):
+    """--resume: a corrupt meta.json or summary.json, or none (a killed run): run again;
+    the sound directory kept. The report over damaged directories: one note each."""
+    from ptetc_fdm.analysis import plots
+
+    monkeypatch.setattr(plots, "plot_run_dir", lambda run, out=None: [])    # each run's own figures
+    scen = short_scenario(tmp_path, "paper.yaml", 0.2)
+    out = tmp_path / "cmp"
+    C.run_all(scen, out, jobs=1, plants=("analytic",), progress=False)
+    (out / "analytic-ptetc-periodic" / "meta.json").write_text('{"scenario": "paper", "plant": ')
+    (out / "analytic-ptetc-fixed" / "summary.json").write_text("[]")
+    (out / "analytic-ptetc-relative" / "meta.json").unlink()          # as if killed
+    kept = (out / "analytic-baseline-periodic" / "log.csv").stat().st_mtime_ns
+    res = C.run_all(scen, out, jobs=1, plants=("analytic",), progress=False, resume=True)
+    assert [r["status"] for r in res] == ["completed"] * 4
+    assert [("kept from an earlier run" in r["message"]) for r in res] == [False, False, False, True]
+    assert (out / "analytic-baseline-periodic" / "log.csv").stat().st_mtime_ns == kept
+    for r in res:
+        assert summarize(r["dir"]) == json.loads((Path(r["dir"]) / "summary.json").read_text())
+    # the report of damaged directories: each one line in the runs table, never a traceback
+    (out / "analytic-ptetc-fixed" / "meta.json").write_text("null")
+    (out / "analytic-ptetc-relative" / "summary.json").write_text("{")
+    report = C.compare(scen, out, plants=("analytic",), report_only=True)
+    runs = {r["name"]: r for r in report["runs"]}
+    assert runs["analytic-ptetc-fixed"]["status"] == "failed"
+    assert "a JSON null where an object belongs" in runs["analytic-ptetc-fixed"]["message"]
+    assert "recomputed from the logs" in runs["analytic-ptetc-relative"]["message"]
