@@ -30,6 +30,7 @@ import shutil
 import signal
 import time
 import traceback
+from contextlib import contextmanager
 from multiprocessing import get_context
 from multiprocessing.connection import wait
 from pathlib import Path
@@ -126,6 +127,20 @@ def _worker(conn, run, args) -> None:
     conn.close()
 
 
+@contextmanager
+def _sigint_ignored():
+    """SIGINT ignored meanwhile (where this is the main thread; elsewhere unchanged)."""
+    try:
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    except ValueError:
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def _death(exitcode) -> str:
     if exitcode is not None and exitcode < 0:
         try:
@@ -149,7 +164,8 @@ def _run_in_processes(specs, run_args, jobs: int, report) -> None:
                 recv, send = ctx.Pipe(duplex=False)
                 proc = ctx.Process(target=_worker, args=(send, run_one, run_args(spec)), daemon=True)
                 active[recv] = (proc, spec)
-                proc.start()
+                with _sigint_ignored():     # inherited: a Ctrl-C while the child starts is the parent's
+                    proc.start()
                 send.close()            # the child holds the only write end: its death is EOF here
             for recv in wait(list(active)):
                 proc, spec = active.pop(recv)
