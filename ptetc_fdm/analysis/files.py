@@ -182,6 +182,22 @@ def check_log_rows(path: Path, log: pd.DataFrame) -> None:
                           f"{steps[k, 0]:g} after {steps[k - 1, 0]:g}: times not increasing")
 
 
+def check_finite(path: Path, log: pd.DataFrame, always, until_stop, completed: bool) -> None:
+    """Non-finite cells where a run can log them: never in ``always`` (references, bands);
+    in ``until_stop`` (states, held inputs) only at the last logged time of a run that
+    did not complete (a non-finite state stops the run at that step)."""
+    n_last = int(np.count_nonzero(log["t_s"].to_numpy() == log["t_s"].iloc[-1]))
+    for columns, allowed in ((always, 0), (until_stop, 0 if completed else n_last)):
+        values = log[list(columns)].to_numpy()
+        rows, cols = np.nonzero(~np.isfinite(values[:len(values) - allowed]))
+        if rows.size:
+            r, c = int(rows[0]), int(cols[0])
+            why = ("references and bands are always finite" if allowed == 0 and columns is always else
+                   "meta.json says the run completed; a non-finite state would have stopped it"
+                   if completed else "before the last logged time; a non-finite state stops the run at once")
+            raise ConfigError(path, f"line {r + 2}, column {columns[c]}", f"{values[r, c]} ({why})")
+
+
 def check_log_end(path: Path, t_last: float, meta: dict) -> None:
     """A completed run's log reaches its last logged step ((n_steps - 1) // log_every
     * log_every, n_steps = duration / dt): a log cut at a row boundary is not a shorter run."""

@@ -47,10 +47,14 @@ TRACKED = (
 CHANNELS = ("thrust", "surfaces")
 SURFACES = (("aileron", "da"), ("elevator", "de"), ("rudder", "dr"))
 SUMMARY_FILE = "summary.json"
+_REFS = tuple(ref for _, _, ref, _, _ in TRACKED)
+_BANDS = tuple(f"{name}_{side}_{col.split('_')[-1]}" for name, col, *_ in TRACKED for side in ("lo", "hi"))
+_HELD = ("Tx_held_N",) + tuple(f"{s}_held_rad" for _, s in SURFACES)
 #: The columns of log.csv a summary reads (sim.runner.LOG_HEADER has them all, and more).
-LOG_REQUIRED = (("t_s", "uav") + OBS_NAMES + tuple(ref for _, _, ref, _, _ in TRACKED)
-                + tuple(f"{name}_{side}_{col.split('_')[-1]}" for name, col, *_ in TRACKED for side in ("lo", "hi"))
-                + ("Tx_held_N", "T_cmd_N") + tuple(f"{s}_{kind}_rad" for kind in ("held", "cmd") for _, s in SURFACES))
+LOG_REQUIRED = ("t_s", "uav") + OBS_NAMES + _REFS + _BANDS + _HELD + ("T_cmd_N",) + tuple(
+    f"{s}_cmd_rad" for _, s in SURFACES)
+#: Columns always finite in a log (references, bands), and finite up to a stop (states, held inputs).
+LOG_FINITE, LOG_FINITE_UNTIL_STOP = _REFS + _BANDS, OBS_NAMES + _HELD
 #: The columns of events.csv a summary reads (sim.runner.EVENT_COLUMNS has them all).
 EVENT_REQUIRED = ("t_s", "uav", "channel")
 #: The top-level keys of every summary (summary.json is checked for them).
@@ -96,6 +100,7 @@ def read_run(run: Path, settle_bands: dict | None = None,
     if log.empty:
         raise ConfigError(log_path, "", "no data rows (header only)")
     files.check_log_rows(log_path, log)
+    files.check_finite(log_path, log, LOG_FINITE, LOG_FINITE_UNTIL_STOP, meta["completed"])
     files.check_log_end(log_path, float(log["t_s"].iloc[-1]), meta)
     log["uav"] = log["uav"].astype(np.int64)
     events = files.read_csv(events_path, required=EVENT_REQUIRED, text=("channel",), blank_ok=True)

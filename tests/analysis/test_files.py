@@ -128,6 +128,10 @@ CASES = [
     ("log.csv", set_cell(6, 14, b"1\x002"), "log.csv: line 6, column V_mps: not a number"),
     ("log.csv", set_cell(6, 0, b"nan"), "log.csv: line 6, column t_s: not finite (nan)"),
     ("log.csv", set_cell(6, 0, b"inf"), "log.csv: line 6, column t_s: not finite (inf)"),
+    ("log.csv", set_cell(6, 14, b"nan"), "log.csv: line 6, column V_mps: nan (meta.json says the run completed"),
+    ("log.csv", set_cell(6, 30, b"inf"), "log.csv: line 6, column Tx_held_N: inf (meta.json says the run completed"),
+    ("log.csv", set_cell(6, 17, b"nan"), "log.csv: line 6, column V_d_mps: nan (references and bands are always"),
+    ("log.csv", set_cell(6, 23, b"-inf"), "log.csv: line 6, column V_hi_mps: -inf (references and bands are always"),
     ("log.csv", set_cell(6, 1, b"0"), "log.csv: line 6, column uav: 0 is not a UAV number"),
     ("log.csv", set_cell(6, 1, b"2.5"), "log.csv: line 6, column uav: 2.5 is not a UAV number"),
     ("log.csv", set_cell(6, 1, b"7"), "log.csv: line 6, column uav: UAV 7 where UAV 2 belongs"),
@@ -195,12 +199,62 @@ def test_plot_refuses_what_analyze_refuses(base_run, work, capsys):
 
 
 def test_values_a_run_may_log_are_summarized(base_run, work, capsys):
-    """nan / inf states (a run that went non-finite logs them): a summary, null where not finite."""
-    for value in (b"nan", b"inf", b"-inf", b"1e308"):
-        d = lay_out(work, {**base_run, "log.csv": set_cell(6, 14, value)(base_run["log.csv"])})
+    """Any number in a signal column (the baseline logs NaN there), a huge finite state."""
+    lam_v = _lines(base_run["log.csv"])[0].split(b",").index(b"lam_v")
+    for name, mutate in (("log.csv", set_cell(6, lam_v, b"nan")), ("log.csv", set_cell(6, lam_v, b"-inf")),
+                         ("log.csv", set_cell(6, 14, b"1e308"))):
+        d = lay_out(work, {**base_run, name: mutate(base_run[name])})
         rc, out, err = analyze(capsys, d, "--json")
-        summary = assert_one_answer(rc, out, err)
-        assert rc == 0 and summary["uavs"][1]["peaks"]["finite"] is (value == b"1e308")
+        assert rc == 0 and assert_one_answer(rc, out, err)["uavs"][1]["peaks"]["finite"]
+
+
+def test_a_stopped_run_logs_non_finite_states_only_at_its_last_time(base_run, work, capsys):
+    stopped = json_set("completed", False)(base_run["meta.json"])
+    last = base_run["log.csv"].count(b"\n")
+    for line, rc in ((6, 2), (last, 0)):
+        d = lay_out(work, {**base_run, "meta.json": stopped, "log.csv": set_cell(line, 14, b"inf")(base_run["log.csv"])})
+        got, out, err = analyze(capsys, d, "--json")
+        summary = assert_one_answer(got, out, err)
+        assert got == rc
+        if rc:
+            assert "line 6, column V_mps: inf (before the last logged time" in err
+        else:       # the last line: UAV 3's row of the last logged time
+            assert [u["peaks"]["finite"] for u in summary["uavs"]] == [True, True, False]
+
+
+class _NaNPlant:
+    """A plant whose UAV 2 theta becomes NaN at step 30 (the run stops there)."""
+
+    def __init__(self, plant):
+        self.plant, self.k = plant, 0
+        self.n_uav, self.dt, self.input_delay_steps = plant.n_uav, plant.dt, plant.input_delay_steps
+
+    def reset(self, *args):
+        return self.plant.reset(*args)
+
+    def step(self, *args):
+        obs, self.k = self.plant.step(*args).copy(), self.k + 1
+        if self.k == 30:
+            obs[1, 7] = np.nan
+        return obs
+
+    def close(self):
+        self.plant.close()
+
+
+def test_a_run_stopped_by_a_non_finite_state_is_accepted(tmp_path, monkeypatch, capsys):
+    """Its last logged time holds the NaN (and NaN commands): a summary, equal to summary.json."""
+    from ptetc_fdm.sim import runner
+
+    real = runner.make_plant
+    monkeypatch.setattr(runner, "make_plant", lambda *a, **k: _NaNPlant(real(*a, **k)))
+    scen = short_scenario(tmp_path, "paper.yaml", 0.1)
+    assert main(["run", str(scen), "--plant", "analytic", "--out", str(tmp_path / "run"), "--quiet"]) == 1
+    rc, out, err = analyze(capsys, tmp_path / "run", "--json", "--check")
+    summary = assert_one_answer(rc, out, err)
+    assert rc == 0 and summary["completed"] is False and "theta_rad = nan" in summary["stop_reason"]
+    assert [u["peaks"]["finite"] for u in summary["uavs"]] == [True, False, True]
+    assert b"nan" in (tmp_path / "run" / "log.csv").read_bytes().splitlines()[-2]
 
 
 @pytest.mark.parametrize("option, value", [("--tc", "nan"), ("--tc", "0"), ("--tc", "1e400"),
