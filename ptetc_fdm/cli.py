@@ -24,7 +24,17 @@ def _crosscheck(args) -> int:
     report = crosscheck(scen, out, environment=args.environment, plot=not args.no_plots)
     print(format_table(report))
     print(f"wrote {out}/analytic.csv, jsbsim.csv, crosscheck.json" + ("" if args.no_plots else ", overlay_uav*.png"))
-    return 0 if report["pass"] else 1
+    if report["pass"]:
+        return 0
+    states = [(u["uav"], name, s) for u in report["uavs"] for name, s in u["states"].items()]
+    failed = [x for x in states if not x[2]["pass"]]
+    line = f"ptetc: crosscheck FAIL: {len(failed)} of {len(states)} UAV states over their tolerance or not finite"
+    nonfinite = sorted((s["first_nonfinite_s"], uav, name, s) for uav, name, s in failed if not s["finite"])
+    if nonfinite:
+        t, uav, name, s = nonfinite[0]
+        line += f"; first not finite: UAV {uav} {name} at t = {t:g} s ({', '.join(s['nonfinite_in'])})"
+    print(line, file=sys.stderr)
+    return 1
 
 
 def _run(args) -> int:

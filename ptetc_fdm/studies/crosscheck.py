@@ -222,6 +222,7 @@ def format_table(report: dict) -> str:
             s = u["states"][name]
             cells.append(f"{s['delta_pct']:>15.4g}{' ' if s['pass'] else '!'}")
         lines.append(f"{name:<11}" + "".join(cells))
-    lines += nonfinite(uavs)
+    bad = nonfinite(uavs)
+    lines += bad[:10] + ([f"... and {len(bad) - 10} more not finite (crosscheck.json)"] if len(bad) > 10 else [])
     lines.append("PASS" if report["pass"] else "FAIL: states marked ! exceed their tolerance or are not finite")
     return "\n".join(lines)

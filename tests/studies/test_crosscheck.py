@@ -107,9 +107,12 @@ def test_non_finite_crosscheck_exits_1_with_strict_json(tmp_path, capsys, monkey
 
     monkeypatch.setattr(X, "_fly", nan_fly)
     assert main(["crosscheck", "scenarios/crosscheck.yaml", "--out", str(tmp_path), "--no-plots"]) == 1
-    out = capsys.readouterr().out
+    out, err = capsys.readouterr()
     assert "UAV 1 x_m: not finite from t = 0 s (jsbsim, analytic)" in out
+    assert "... and 35 more not finite (crosscheck.json)" in out       # 3 UAVs x 15 states
     assert "PASS" not in out and "FAIL" in out
+    assert err == ("ptetc: crosscheck FAIL: 45 of 45 UAV states over their tolerance or not finite; "
+                   "first not finite: UAV 1 V_mps at t = 0 s (jsbsim, analytic)\n")
 
     def refuse(token):
         raise AssertionError(f"{token} in crosscheck.json")
