@@ -11,7 +11,7 @@ from ptetc_fdm.errors import ConfigError, SimulationStopped
 
 def _crosscheck(args) -> int:
     from ptetc_fdm.scenario import schema as sc
-    from ptetc_fdm.studies.crosscheck import crosscheck, format_table
+    from ptetc_fdm.studies.crosscheck import crosscheck, failure_line, format_table
 
     scen = sc.load(args.scenario)
     out = Path(args.out) if args.out else Path("runs") / f"{scen.name}-crosscheck"
@@ -26,14 +26,7 @@ def _crosscheck(args) -> int:
     print(f"wrote {out}/analytic.csv, jsbsim.csv, crosscheck.json" + ("" if args.no_plots else ", overlay_uav*.png"))
     if report["pass"]:
         return 0
-    states = [(u["uav"], name, s) for u in report["uavs"] for name, s in u["states"].items()]
-    failed = [x for x in states if not x[2]["pass"]]
-    line = f"ptetc: crosscheck FAIL: {len(failed)} of {len(states)} UAV states over their tolerance or not finite"
-    nonfinite = sorted((s["first_nonfinite_s"], uav, name, s) for uav, name, s in failed if not s["finite"])
-    if nonfinite:
-        t, uav, name, s = nonfinite[0]
-        line += f"; first not finite: UAV {uav} {name} at t = {t:g} s ({', '.join(s['nonfinite_in'])})"
-    print(line, file=sys.stderr)
+    print(f"ptetc: crosscheck FAIL: {failure_line(report)}", file=sys.stderr)
     return 1
 
 

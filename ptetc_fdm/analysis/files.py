@@ -5,8 +5,8 @@ never a value guessed.
 A CSV is checked before it is parsed: a header of unique names, every line ending with
 a newline and holding one field per column (a row cut by a killed writer is reported
 with its line number, not read as NaN); then every cell of a numeric column must be a
-number ('nan', 'inf' allowed: a run that produced them logs them). JSON files are
-strict: one object, UTF-8, no NaN or Infinity tokens.
+number ('nan', 'inf' are, and are accepted where a run logs them: :func:`check_finite`).
+JSON files are strict: one object, UTF-8, no NaN or Infinity tokens.
 """
 
 from __future__ import annotations
@@ -107,8 +107,11 @@ def check_lines(path: Path, n_fields: int, offset: int) -> int:
 
 def _locate_bad_cell(path: Path, columns, blank_ok: bool) -> ConfigError | None:
     """The first cell of ``columns`` that is not a number (error path only: reads as text)."""
-    raw = pd.read_csv(path, dtype=str, usecols=list(columns), keep_default_na=False,
-                      quoting=csv.QUOTE_NONE, encoding="latin1")
+    try:
+        raw = pd.read_csv(path, dtype=str, usecols=list(columns), keep_default_na=False,
+                          quoting=csv.QUOTE_NONE, encoding="latin1")
+    except ValueError:
+        return None
     allowed = set(NAN_TOKENS) | ({""} if blank_ok else set())
     for col in columns:
         text = raw[col]
@@ -121,14 +124,13 @@ def _locate_bad_cell(path: Path, columns, blank_ok: bool) -> ConfigError | None:
     return None
 
 
-def read_csv(path: Path, expected=None, required=(), text=(), blank_ok: bool = False) -> pd.DataFrame:
-    """A CSV written by ptetc, checked (module docstring); columns float64 except ``text``.
-
-    ``expected``: the writer's column tuple (exact header) or None (only ``required``
-    checked); ``blank_ok``: empty numeric cells are NaN (events.csv) instead of an error."""
+def read_csv(path: Path, required=(), text=(), blank_ok: bool = False) -> pd.DataFrame:
+    """A CSV written by ptetc, checked (module docstring) and with the ``required``
+    columns; columns float64 except ``text``; ``blank_ok``: empty numeric cells are NaN
+    (events.csv) instead of an error."""
     path = Path(path)
     names, offset = read_header(path)
-    check_columns(path, names, expected, required)
+    check_columns(path, names, required=required)
     try:
         check_lines(path, len(names), offset)
     except OSError as exc:

@@ -109,16 +109,15 @@ def _reusable(d: Path, scen, spec: RunSpec, environment: str | None) -> bool:
     except ConfigError:
         return False
     env = "analytic" if spec.plant == "analytic" else (environment or scen.environment)
-    return (meta["scenario"] == scen.name and meta.get("duration_s") == scen.duration_s
+    return (meta["scenario"] == scen.name and meta["duration_s"] == scen.duration_s
             and meta["dt_s"] == scen.dt_s
             and (meta["plant"], meta["controller"], meta["trigger"], meta["environment"])
             == (spec.plant, spec.law, spec.trigger, env))
 
 
 def _worker(conn, run, args) -> None:
-    """A worker process: one run, its result sent back. Ctrl-C is the parent's to handle
-    (it stops the comparison and terminates the workers)."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    """A worker process: one run, its result sent back. It starts with SIGINT ignored:
+    Ctrl-C is the parent's to handle (it stops the comparison, terminates the workers)."""
     try:
         result = run(*args)
     except Exception as exc:  # noqa: BLE001 - run_one never raises; a stand-in might
@@ -164,7 +163,7 @@ def _run_in_processes(specs, run_args, jobs: int, report) -> None:
                 recv, send = ctx.Pipe(duplex=False)
                 proc = ctx.Process(target=_worker, args=(send, run_one, run_args(spec)), daemon=True)
                 active[recv] = (proc, spec)
-                with _sigint_ignored():     # inherited: a Ctrl-C while the child starts is the parent's
+                with _sigint_ignored():     # inherited by the child, also while it starts up
                     proc.start()
                 send.close()            # the child holds the only write end: its death is EOF here
             for recv in wait(list(active)):

@@ -104,6 +104,18 @@ def nonfinite(uavs: list[dict]) -> list[str]:
             for u in uavs for name, s in u["states"].items() if not s["finite"]]
 
 
+def failure_line(report: dict) -> str:
+    """One line for a failed cross-check: how many states fail, the first not finite."""
+    states = [(u["uav"], name, s) for u in report["uavs"] for name, s in u["states"].items()]
+    failed = [x for x in states if not x[2]["pass"]]
+    line = f"{len(failed)} of {len(states)} UAV states over their tolerance or not finite"
+    nonfinite = sorted((s["first_nonfinite_s"], uav, name, s) for uav, name, s in failed if not s["finite"])
+    if nonfinite:
+        t, uav, name, s = nonfinite[0]
+        line += f"; first not finite: UAV {uav} {name} at t = {t:g} s ({', '.join(s['nonfinite_in'])})"
+    return line
+
+
 def write_json(path: Path, report: dict) -> None:
     """Strict JSON: non-finite numbers written as null (NULL_MEANS says so in the file)."""
     from ptetc_fdm.analysis.summary import clean
