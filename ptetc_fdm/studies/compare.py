@@ -127,10 +127,10 @@ def _worker(conn, run, args) -> None:
 
 
 @contextmanager
-def _sigint_ignored():
-    """SIGINT ignored meanwhile (where this is the main thread; elsewhere unchanged)."""
+def _on_sigint(handler):
+    """``handler`` for SIGINT meanwhile (where this is the main thread; elsewhere unchanged)."""
     try:
-        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+        previous = signal.signal(signal.SIGINT, handler)
     except ValueError:
         yield
         return
@@ -138,6 +138,25 @@ def _sigint_ignored():
         yield
     finally:
         signal.signal(signal.SIGINT, previous)
+
+
+def _run_here(specs, run_args, report) -> None:
+    """Every spec in this process, one after the other. Ctrl-C stops the comparison
+    also when the run it interrupts catches it (a run stops cleanly on Ctrl-C)."""
+    interrupted = []
+
+    def on_sigint(signum, frame):
+        interrupted.append(signum)
+        raise KeyboardInterrupt
+
+    with _on_sigint(on_sigint):
+        for spec in specs:
+            try:
+                report(spec, run_one(*run_args(spec)), "")
+            except KeyboardInterrupt:
+                return
+            if interrupted:
+                return
 
 
 def _death(exitcode) -> str:
@@ -163,7 +182,7 @@ def _run_in_processes(specs, run_args, jobs: int, report) -> None:
                 recv, send = ctx.Pipe(duplex=False)
                 proc = ctx.Process(target=_worker, args=(send, run_one, run_args(spec)), daemon=True)
                 active[recv] = (proc, spec)
-                with _sigint_ignored():     # inherited by the child, also while it starts up
+                with _on_sigint(signal.SIG_IGN):    # inherited by the child, also while it starts up
                     proc.start()
                 send.close()            # the child holds the only write end: its death is EOF here
             for recv in wait(list(active)):
@@ -229,16 +248,14 @@ def run_all(scenario, out: Path, jobs: int = 2, environment: str | None = None,
                   + (f" [{r['wall_s']:.0f} s]" if r.get("wall_s") else ""))
         bar.update(1)
 
+    def run_args(s):
+        return scenario, s, str(out / s.name), environment
+
     try:
         if jobs <= 1:
-            for s in specs:
-                bar.set_postfix_str(s.name)
-                try:
-                    report(s, run_one(scenario, s, str(out / s.name), environment), "")
-                except KeyboardInterrupt:
-                    break
+            _run_here(specs, run_args, report)
         else:
-            _run_in_processes(specs, lambda s: (scenario, s, str(out / s.name), environment), jobs, report)
+            _run_in_processes(specs, run_args, jobs, report)
     finally:
         bar.close()
     return [results.get(s.name) or _result(s, out / s.name, "not run", "interrupted (Ctrl-C) before it finished")

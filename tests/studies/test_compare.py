@@ -230,6 +230,16 @@ def test_ctrl_c_terminates_the_workers_and_reports_what_finished(tmp_path, monke
     assert "| not run |" in (out / "report.md").read_text()
 
 
+def test_ctrl_c_in_this_process_stops_the_comparison(tmp_path, monkeypatch):
+    """--jobs 1: a run that catches Ctrl-C and stops cleanly is kept; the next ones are not run."""
+    from tests.studies import workers
+
+    monkeypatch.setattr(C, "run_one", workers.interrupted_here)
+    res = C.run_all(short_scenario(tmp_path, "paper.yaml", 0.2), tmp_path / "cmp", jobs=1,
+                    plants=("analytic",), progress=False)
+    assert [r["status"] for r in res] == ["completed", "stopped", "not run", "not run"]
+
+
 def test_resume_reruns_damaged_and_incomplete_directories(tmp_path, monkeypatch):
     """--resume: a corrupt meta.json or summary.json, or none (a killed run): run again;
     the sound directory kept. The report over damaged directories: one note each."""

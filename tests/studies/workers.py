@@ -34,3 +34,14 @@ def hanging(scenario, spec, out, environment=None):
     (Path(out).parent / f"{spec.name}.pid").write_text(str(os.getpid()))
     time.sleep(600)
     raise AssertionError("not terminated")
+
+
+def interrupted_here(scenario, spec, out, environment=None):
+    """In this process: Ctrl-C during analytic-ptetc-fixed, which stops cleanly on it (as
+    runner.run does: the run is kept as stopped); the others complete."""
+    if spec.name == "analytic-ptetc-fixed":
+        try:
+            signal.raise_signal(signal.SIGINT)
+        except KeyboardInterrupt:
+            return _result(spec, out, "stopped", "interrupted", 0.0)
+    return _result(spec, out, "completed", "", 0.0)
