@@ -65,27 +65,61 @@ SUMMARY_KEYS = ("scenario", "plant", "environment", "trigger", "controller", "co
 def run_dir(path: Path) -> Path:
     """The run directory of a directory or of a file inside it (log.csv, meta.json, ...)."""
     path = Path(path)
-    return path.parent if path.is_file() or path.suffix in (".csv", ".json") else path
+    return path.parent if path.is_file() or path.suffix in (".csv", ".json", ".parquet") else path
 
 
 def run_files(run: Path) -> tuple[Path, Path, dict]:
-    """log.csv and events.csv of a run directory (or of a file's folder) and its checked
-    meta.json; ConfigError for a missing directory, an incomplete run, a missing file."""
+    """log.csv and events.csv (else log.parquet and events.parquet, ``ptetc run --format
+    parquet``) of a run directory (or of a file's folder) and its checked meta.json;
+    ConfigError for a missing directory, an incomplete run, a missing file."""
     run = run_dir(run)
     if not run.is_dir():
         raise ConfigError(run, "", "no such run directory" if not run.exists() else "not a directory")
     meta = files.read_meta(run)
-    for name in ("log.csv", "events.csv"):
+    fmt = "csv" if (run / "log.csv").is_file() or not (run / "log.parquet").is_file() else "parquet"
+    for name in (f"log.{fmt}", f"events.{fmt}"):
         if not (run / name).is_file():
             raise ConfigError(run / name, "", "not found (the run directory is incomplete)")
-    return run / "log.csv", run / "events.csv", meta
+    return run / f"log.{fmt}", run / f"events.{fmt}", meta
+
+
+def require_pyarrow(path) -> None:
+    """Raise a ConfigError naming ``path`` unless pyarrow (Parquet) is installed."""
+    try:
+        import pyarrow  # noqa: F401
+    except ImportError:
+        raise ConfigError(path, "", "Parquet needs pyarrow: pip install 'ptetc-fdm[parquet]'") from None
+
+
+def _read_table(path: Path, required=(), **csv_options) -> pd.DataFrame:
+    """A run's table: files.read_csv, or a Parquet file with the ``required`` columns."""
+    if path.suffix == ".csv":
+        return files.read_csv(path, required=required, **csv_options)
+    require_pyarrow(path)
+    try:
+        table = pd.read_parquet(path)
+    except (OSError, ValueError) as exc:
+        raise ConfigError(path, "", f"not a readable Parquet file ({exc})") from None
+    files.check_columns(path, list(table.columns), required=required)
+    return table
+
+
+def _columns(path: Path) -> list[str]:
+    if path.suffix == ".csv":
+        return files.read_header(path)[0]
+    require_pyarrow(path)
+    import pyarrow.parquet as pq
+    try:
+        return list(pq.read_schema(path).names)
+    except (OSError, ValueError) as exc:
+        raise ConfigError(path, "", f"not a readable Parquet file ({exc})") from None
 
 
 def check_columns(run: Path, log_columns, event_columns) -> None:
     """The headers of log.csv and events.csv against the writer's column tuples
     (sim.runner.LOG_HEADER, EVENT_COLUMNS): same names in the same order."""
     for path, expected in zip(run_files(run)[:2], (log_columns, event_columns)):
-        files.check_columns(path, files.read_header(path)[0], expected)
+        files.check_columns(path, _columns(path), expected)
 
 
 def read_run(run: Path, settle_bands: dict | None = None,
@@ -96,14 +130,14 @@ def read_run(run: Path, settle_bands: dict | None = None,
     file. Given arguments override meta.json (``settle_bands`` may give one unit only:
     {'m/s': 0.2})."""
     log_path, events_path, meta = run_files(run)
-    log = files.read_csv(log_path, required=LOG_REQUIRED)
+    log = _read_table(log_path, required=LOG_REQUIRED)
     if log.empty:
         raise ConfigError(log_path, "", "no data rows (header only)")
     files.check_log_rows(log_path, log)
     files.check_finite(log_path, log, LOG_FINITE, LOG_FINITE_UNTIL_STOP, meta["completed"])
     files.check_log_end(log_path, float(log["t_s"].iloc[-1]), meta)
     log["uav"] = log["uav"].astype(np.int64)
-    events = files.read_csv(events_path, required=EVENT_REQUIRED, text=("channel",), blank_ok=True)
+    events = _read_table(events_path, required=EVENT_REQUIRED, text=("channel",), blank_ok=True)
     files.check_event_rows(events_path, events, int(log["uav"].max()), CHANNELS)
     events["uav"] = events["uav"].astype(np.int64)
     if settle_bands:
@@ -186,8 +220,13 @@ def _integral(values: np.ndarray, widths: np.ndarray) -> float:
 # ---------------------------------------------------------------- the summary
 def summarize(run: Path, settle_bands: dict | None = None,
               prescribed_time_s: float | None = None) -> dict:
-    """The summary of a run, from its CSV logs (and meta.json when present) only."""
-    log, events, meta = read_run(run, settle_bands, prescribed_time_s)
+    """The summary of a run, from its logs (and meta.json when present) only."""
+    return summary_of(*read_run(run, settle_bands, prescribed_time_s))
+
+
+def summary_of(log: pd.DataFrame, events: pd.DataFrame, meta: dict) -> dict:
+    """The summary of a run's log and events tables and its meta.json dict (as
+    :func:`read_run` returns them)."""
     bands = meta["settle_bands"]
     tc = meta["prescribed_time_s"]
     dt = meta.get("dt_s")

@@ -332,11 +332,64 @@ class Scenario(_Strict):
         """(N, 12) initial states in SI."""
         return np.stack([u.state() for u in self.uavs])
 
-    def with_changes(self, **changes) -> "Scenario":
-        """A copy with top-level fields replaced (validated again)."""
+    def with_changes(self, changes: dict | None = None, /, **fields) -> "Scenario":
+        """A copy with some fields changed, validated again as a file would be.
+
+        Parameters
+        ----------
+        changes : dict, optional
+            {path: value}, a path being the keys from the top of the YAML structure
+            joined by dots; list items by their 0-based index: ``"dt_s"``,
+            ``"triggers.thrust_N.a_rel"``, ``"uavs.1.V_mps"`` (or ``"uavs[1].V_mps"``).
+            A mapping missing on the way (a section left out) is created.
+        **fields
+            Top-level fields replaced whole: ``controller={...}``.
+
+        Returns
+        -------
+        Scenario
+            The changed copy (same ``source``).
+
+        Raises
+        ------
+        ConfigError
+            Naming the path that does not exist or the field whose value is invalid.
+        """
         data = self.model_dump()
-        data.update(changes)
+        data.update(fields)
+        for path, value in (changes or {}).items():
+            _set_path(data, str(path), value, self.source)
         return _validate(data, self.source)
+
+
+def _set_path(data: dict, path: str, value, source: str) -> None:
+    """data[k1][k2]... = value for the dotted ``path`` (ConfigError if it cannot exist)."""
+    keys = path.replace("[", ".").replace("]", "").split(".")
+    if not all(keys):
+        raise ConfigError(source, path, "not a dotted path (keys joined by '.')")
+    node = data
+    for depth, key in enumerate(keys):
+        here = ".".join(keys[:depth])
+        if isinstance(node, dict):
+            if key not in node and key.isdigit() and int(key) in node:
+                key = int(key)                  # mappings keyed by UAV number
+            if depth == len(keys) - 1:
+                node[key] = value
+            elif node.get(key) is None:
+                node[key] = {}
+            elif isinstance(node[key], tuple):
+                node[key] = list(node[key])
+        elif isinstance(node, list):
+            if not (key.isdigit() and int(key) < len(node)):
+                raise ConfigError(source, path, f"{here} has items 0..{len(node) - 1}, not {key!r}")
+            key = int(key)
+            if depth == len(keys) - 1:
+                node[key] = value
+            elif isinstance(node[key], tuple):
+                node[key] = list(node[key])
+        else:
+            raise ConfigError(source, path, f"{here} is a value ({node!r}), not a mapping or list")
+        node = node[key] if depth < len(keys) - 1 else None
 
 
 def load(path: str | Path) -> Scenario:

@@ -476,3 +476,46 @@ def savetxt_reference(path: Path, header, table: np.ndarray, int_columns=()) -> 
     fmt = ["%d" if j in int_columns else FLOAT_FORMAT for j in range(len(header))]
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     np.savetxt(path, table, fmt=fmt, delimiter=",", header=",".join(header), comments="")
+
+
+# ---------------------------------------------------------------- the values a CSV holds
+#: 10^k as the nearest double, k = 0..22 (each exact).
+_EXACT_P10 = np.array([10.0 ** k for k in range(23)])
+
+
+@kernel
+def _as_written(x, out, todo):
+    """out = each value of x as '%.10g' and read back (correctly rounded), where a
+    digit string M and an exponent |E| <= 22 make it one exact operation M * 10^E;
+    todo marks the others (left to Python)."""
+    bits = x.view(np.int64)
+    for i in range(x.shape[0]):
+        v = x[i]
+        if v != v or v == 0.0 or abs(v) == math.inf:
+            out[i] = v
+            continue
+        d, e, ok = _ten_digits(abs(v), bits[i])
+        z = 0                                  # the trailing zeros '%g' drops
+        keep = 9 - e if 0 <= e < 10 else 9     # (never digits before the point)
+        while z < keep and d % 10 == 0:
+            d //= 10
+            z += 1
+        p = e - 9 + z
+        if not ok or p > 22 or p < -22:
+            todo[i] = True
+            continue
+        m = float(d) * _EXACT_P10[p] if p >= 0 else float(d) / _EXACT_P10[-p]
+        out[i] = m if v > 0.0 else -m
+
+
+def as_written(values: np.ndarray) -> np.ndarray:
+    """The values a CSV of this module holds: each float as ``float('%.10g' % x)``, what
+    pandas reads back from the file (a new float64 array of the same shape)."""
+    x = np.ascontiguousarray(values, dtype=np.float64)
+    flat = x.reshape(-1)
+    out = np.empty_like(flat)
+    todo = np.zeros(flat.shape[0], dtype=np.bool_)
+    _as_written(flat, out, todo)
+    for i in np.flatnonzero(todo):
+        out[i] = float(FLOAT_FORMAT % flat[i])
+    return out.reshape(x.shape)
