@@ -9,11 +9,41 @@ from pathlib import Path
 from ptetc_fdm.errors import ConfigError, SimulationStopped
 
 
-def _crosscheck(args) -> int:
+def parse_settings(items) -> dict:
+    """``--set key=value`` items as {dotted path: value}, each value read as YAML
+    ('0.4' a number, 'baseline' a string, '[1, 2]' a list); the schema types it."""
+    import yaml
+
+    changes = {}
+    for item in items or ():
+        key, sep, text = item.partition("=")
+        if not sep or not key.strip():
+            raise ConfigError("--set", "", f"expected key=value, got {item!r}")
+        try:
+            changes[key.strip()] = yaml.safe_load(text)
+        except yaml.YAMLError:
+            raise ConfigError("--set", key.strip(), f"not a YAML value: {text!r}") from None
+    return changes
+
+
+def _scenario(args):
+    """The scenario file with the --set changes."""
     from ptetc_fdm.scenario import schema as sc
-    from ptetc_fdm.studies.crosscheck import crosscheck, failure_line, format_table
 
     scen = sc.load(args.scenario)
+    if not args.set:
+        return scen
+    changes = parse_settings(args.set)
+    try:
+        return scen.with_changes(changes)
+    except ConfigError as exc:
+        raise ConfigError(f"{exc.path} (with --set)", exc.field, exc.reason) from None
+
+
+def _crosscheck(args) -> int:
+    from ptetc_fdm.studies.crosscheck import crosscheck, failure_line, format_table
+
+    scen = _scenario(args)
     out = Path(args.out) if args.out else Path("runs") / f"{scen.name}-crosscheck"
     if args.attribute:
         from ptetc_fdm.studies.crosscheck import attribute, format_attribution
@@ -31,20 +61,16 @@ def _crosscheck(args) -> int:
 
 
 def _run(args) -> int:
-    from ptetc_fdm.sim import runner
-    from ptetc_fdm.scenario import schema as sc
+    from ptetc_fdm import api
     from ptetc_fdm.analysis.summary import format_summary
 
-    scen = sc.load(args.scenario)
-    setup = runner.build(scen, plant=args.plant, trigger=args.trigger, environment=args.environment,
-                         law=args.controller)
-    law = setup.scenario.controller.law
-    out = Path(args.out) if args.out else Path("runs") / (
-        f"{scen.name}-{setup.plant_kind}-{setup.thrust_trigger.name}" + ("-baseline" if law == "baseline" else ""))
+    setup = api.build(_scenario(args), plant=args.plant, trigger=args.trigger,
+                      environment=args.environment, controller=args.controller)
+    out = Path(args.out) if args.out else api.default_run_dir(setup)
     try:
-        summary = runner.run(setup, out, progress=not args.quiet)
+        summary = api.run(setup, out, format=args.format, progress=not args.quiet)
     finally:
-        print(f"wrote {out}/log.csv, events.csv, meta.json, summary.json, figures/")
+        print(f"wrote {out}/log.{args.format}, events.{args.format}, meta.json, summary.json, figures/")
     print(format_summary(summary))
     return 0
 
@@ -128,10 +154,9 @@ def _plot(args) -> int:
 
 
 def _compare(args) -> int:
-    from ptetc_fdm.scenario import schema as sc
     from ptetc_fdm.studies.compare import PLANTS, REPORT_FILE, compare, format_claims
 
-    scen = sc.load(args.scenario)
+    scen = _scenario(args)
     if scen.controller is None:
         raise ConfigError(args.scenario, "controller", "a comparison needs a controller section")
     out = Path(args.out) if args.out else Path("runs") / f"{scen.name}-compare"
@@ -139,7 +164,7 @@ def _compare(args) -> int:
     bad = [p for p in plants if p not in PLANTS]
     if bad:
         raise ConfigError("--plants", "", f"unknown plant(s) {', '.join(bad)}; expected {', '.join(PLANTS)}")
-    report = compare(args.scenario, out, jobs=args.jobs, environment=args.environment,
+    report = compare(scen if args.set else args.scenario, out, jobs=args.jobs, environment=args.environment,
                      plants=plants, progress=not args.quiet, report_only=args.report_only,
                      resume=args.resume)
     print(format_claims(report))
@@ -174,6 +199,10 @@ def _scenarios(args) -> int:
 def _aircraft_dir_option(p) -> None:
     p.add_argument("--aircraft-dir", action="append", default=[], metavar="DIR",
                    help="a folder of aircraft (<name>/coefficients.yaml), searched first; repeatable")
+def _add_set(p) -> None:
+    p.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="change a scenario field: a dotted path (triggers.thrust_N.a_rel, "
+                        "uavs.1.V_mps) and a YAML value; repeatable")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -189,6 +218,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--attribute", action="store_true",
                    help="go from the matched to the standard environment one effect at a time")
     _aircraft_dir_option(p)
+    _add_set(p)
     p.set_defaults(func=_crosscheck)
 
     p = sub.add_parser("run", help="fly a closed-loop scenario")
@@ -201,6 +231,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="the law (default: the scenario's controller.law)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     _aircraft_dir_option(p)
+    p.add_argument("--format", choices=("csv", "parquet"), default="csv",
+                   help="log and events tables (default csv; parquet needs pyarrow)")
+    _add_set(p)
     p.set_defaults(func=_run)
 
     p = sub.add_parser("analyze", help="a run's summary recomputed from its log.csv and events.csv")
@@ -234,6 +267,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="keep the runs already finished in --out (same scenario), run the others")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     _aircraft_dir_option(p)
+    _add_set(p)
     p.set_defaults(func=_compare)
 
     p = sub.add_parser("validate", help="check a scenario file")

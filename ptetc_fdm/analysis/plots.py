@@ -85,8 +85,12 @@ def _window(arrs, t_max):
 
 
 def _save(fig, path):
+    """Write and close fig; returns path (with path None: keeps fig open and returns it)."""
+    if path is None:
+        return fig
     fig.savefig(path, dpi=90)
     plt.close(fig)
+    return path
 
 
 def plot_states_with_bands(runs, path: Path, zoom_s: float | None = 1.0) -> None:
@@ -129,7 +133,7 @@ def plot_states_with_bands(runs, path: Path, zoom_s: float | None = 1.0) -> None
         axes[0, 1].set_title(f"first {zoom:g} s")
     fig.suptitle("States, references (dotted) and constraint bands (dash-dot)")
     fig.tight_layout()
-    _save(fig, path)
+    return _save(fig, path)
 
 
 def plot_tracking_errors(runs, path: Path, bands: dict, tc: float, zoom_s: float | None = 1.0) -> None:
@@ -166,7 +170,7 @@ def plot_tracking_errors(runs, path: Path, bands: dict, tc: float, zoom_s: float
     if zoom:
         axes[0, 1].set_title(f"first {zoom:g} s (magenta: the paper's {PAPER_CONSENSUS_S:g} s)")
     fig.tight_layout()
-    _save(fig, path)
+    return _save(fig, path)
 
 
 def plot_inter_event_times(runs_events, path: Path) -> None:
@@ -190,8 +194,7 @@ def plot_inter_event_times(runs_events, path: Path) -> None:
     axes[0].xaxis.set_tick_params(labelbottom=True)
     fig.suptitle("Inter-event intervals")
     fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    return _save(fig, path)
 
 
 def event_counts(events) -> dict:
@@ -217,23 +220,24 @@ def plot_event_counts(counts: dict, path: Path, title: str = "Event counts") -> 
     ax.grid(axis="y", alpha=0.3)
     ax.set_title(title)
     fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    return _save(fig, path)
 
 
 FIGURE_FILES = ("states_bands.png", "tracking_errors.png", "inter_event_times.png", "event_counts.png")
 
 
-def plot_run_figures(runs, runs_events, outdir: Path, bands: dict, tc: float) -> list[Path]:
-    """The whole figure set for one run or an overlay of several; returns the files."""
-    outdir = Path(outdir)
-    outdir.mkdir(parents=True, exist_ok=True)
-    files = [outdir / name for name in FIGURE_FILES]
-    plot_states_with_bands(runs, files[0])
-    plot_tracking_errors(runs, files[1], bands, tc)
-    plot_inter_event_times(runs_events, files[2])
-    plot_event_counts({label: event_counts(ev) for label, ev in runs_events}, files[3])
-    return files
+def plot_run_figures(runs, runs_events, outdir: Path | None, bands: dict, tc: float) -> list:
+    """The whole figure set for one run or an overlay of several; returns the files (with
+    ``outdir`` None: the open matplotlib Figures, nothing written)."""
+    if outdir is None:
+        files = [None] * len(FIGURE_FILES)
+    else:
+        Path(outdir).mkdir(parents=True, exist_ok=True)
+        files = [Path(outdir) / name for name in FIGURE_FILES]
+    return [plot_states_with_bands(runs, files[0]),
+            plot_tracking_errors(runs, files[1], bands, tc),
+            plot_inter_event_times(runs_events, files[2]),
+            plot_event_counts({label: event_counts(ev) for label, ev in runs_events}, files[3])]
 
 
 def run_labels(metas: list[dict], dirs: list[Path]) -> list[str]:

@@ -42,6 +42,47 @@ SIGNAL_NAMES = (
     "da_cmd_rad", "de_cmd_rad", "dr_cmd_rad",
     "lam_w_p", "lam_w_q", "lam_w_r", "g_hat",
 )
+#: Unit and meaning of each signal (docs/data-dictionary.md). The law is not homogeneous
+#: in units (eq. 34 adds Phi_v p_v^2 beta_v^2 / 2 to u1); the adaptive estimates carry the
+#: unit the term they enter gives them.
+SIGNAL_DESCRIPTIONS = {
+    "e_v_mps": ("m/s", "speed consensus error e_v (eq. 23)"),
+    "Phi_v_spm": ("s/m", "transformed speed error Phi_v (eq. 11)"),
+    "p_v_s2pm2": ("s^2/m^2", "p_v = dPhi_v/de_v (eq. 12)"),
+    "u1_pm": ("1/m", "intermediate speed control u1 (eq. 34)"),
+    "T_cmd_N": ("N", "thrust the law commands (eq. 33), before the trigger"),
+    "lam_v": ("m^4/s^5", "adaptive estimate lambda_hat_v (eq. 35); the unit that makes "
+                         "Phi_v p_v^2 beta_v^2 lambda_hat_v h^T h / 2 a term of u1 (1/m)"),
+    "Vdot_hat_mps2": ("m/s^2", "model speed rate the UAV broadcasts (eq. 9 without the unknown terms)"),
+    "e_roll_rad": ("rad", "roll consensus error e_phi (eq. 28)"),
+    "e_pitch_rad": ("rad", "pitch consensus error"),
+    "e_yaw_rad": ("rad", "yaw consensus error"),
+    "Phi_roll_prad": ("1/rad", "transformed roll error Phi (eq. 11)"),
+    "Phi_pitch_prad": ("1/rad", "transformed pitch error"),
+    "Phi_yaw_prad": ("1/rad", "transformed yaw error"),
+    "xi_p_radps": ("rad/s", "virtual rate control xi, roll axis (eq. 65)"),
+    "xi_q_radps": ("rad/s", "virtual rate control xi, pitch axis"),
+    "xi_r_radps": ("rad/s", "virtual rate control xi, yaw axis"),
+    "wd_p_radps": ("rad/s", "filtered rate command w_d, p (eq. 66)"),
+    "wd_q_radps": ("rad/s", "filtered rate command w_d, q"),
+    "wd_r_radps": ("rad/s", "filtered rate command w_d, r"),
+    "ew_p_radps": ("rad/s", "rate error e_w = w - w_d, p"),
+    "ew_q_radps": ("rad/s", "rate error e_w, q"),
+    "ew_r_radps": ("rad/s", "rate error e_w, r"),
+    "u2_p_radps2": ("rad/s^2", "rate-loop control u2, p (eq. 61)"),
+    "u2_q_radps2": ("rad/s^2", "rate-loop control u2, q"),
+    "u2_r_radps2": ("rad/s^2", "rate-loop control u2, r"),
+    "da_cmd_rad": ("rad", "aileron the law commands (eq. 60 or certainty equivalence), before the trigger"),
+    "de_cmd_rad": ("rad", "elevator the law commands, before the trigger"),
+    "dr_cmd_rad": ("rad", "rudder the law commands, before the trigger"),
+    "lam_w_p": ("1/s", "adaptive estimate lambda_hat_w, p (eq. 62); the unit that makes "
+                       "K_w lambda_hat_w / 2 (K_w = e_w h^T h, rad/s) a term of u2 (rad/s^2)"),
+    "lam_w_q": ("1/s", "adaptive estimate lambda_hat_w, q (eq. 62)"),
+    "lam_w_r": ("1/s", "adaptive estimate lambda_hat_w, r (eq. 62)"),
+    "g_hat": ("s^4", "adaptive gain g_hat (eq. 63); the unit that makes the surfaces of eq. (60) "
+                     "(-B^T e_w g_hat |e_w^T u2| / |e_w|^2 for large g_hat, B in 1/s^2) radians; "
+                     "used by surface_law: paper only"),
+}
 SIG = {name: k for k, name in enumerate(SIGNAL_NAMES)}
 N_SIGNALS = len(SIGNAL_NAMES)
 

@@ -17,6 +17,24 @@ import numpy as np
 from ptetc_fdm.aircraft.model import AIR_NAMES, STATE_NAMES, VEL, air_data
 
 OBS_NAMES = STATE_NAMES + AIR_NAMES
+#: Unit and meaning of each observation column (log.csv; docs/data-dictionary.md).
+OBS_DESCRIPTIONS = {
+    "x_m": ("m", "position north (NED), at the start of the step"),
+    "y_m": ("m", "position east (NED)"),
+    "z_m": ("m", "position down (NED): altitude = -z_m"),
+    "u_mps": ("m/s", "velocity along body x (forward)"),
+    "v_mps": ("m/s", "velocity along body y (right wing)"),
+    "w_mps": ("m/s", "velocity along body z (down)"),
+    "phi_rad": ("rad", "roll angle"),
+    "theta_rad": ("rad", "pitch angle"),
+    "psi_rad": ("rad", "yaw (heading) angle"),
+    "p_radps": ("rad/s", "body roll rate"),
+    "q_radps": ("rad/s", "body pitch rate"),
+    "r_radps": ("rad/s", "body yaw rate"),
+    "V_mps": ("m/s", "airspeed V = |(u, v, w)|"),
+    "alpha_rad": ("rad", "angle of attack, atan2(w, u)"),
+    "beta_rad": ("rad", "sideslip angle, asin(v / V)"),
+}
 
 
 def observe(x: np.ndarray) -> np.ndarray:

@@ -33,6 +33,38 @@ BAND_COLUMNS = ("V_lo_mps", "V_hi_mps", "phi_lo_rad", "phi_hi_rad",
                 "theta_lo_rad", "theta_hi_rad", "psi_lo_rad", "psi_hi_rad")
 HELD_COLUMNS = ("Tx_held_N", "da_held_rad", "de_held_rad", "dr_held_rad")
 EVENT_COLUMNS = ("t_s", "uav", "channel", "Tx_N", "da_rad", "de_rad", "dr_rad")
+#: Unit and meaning of the log.csv columns besides OBS_NAMES and SIGNAL_NAMES
+#: (docs/data-dictionary.md), and of the events.csv columns.
+LOG_DESCRIPTIONS = {
+    "t_s": ("s", "time of the control step, k dt"),
+    "uav": ("1", "UAV number, 1..N"),
+    "V_d_mps": ("m/s", "speed command V_d of the reference"),
+    "V_d_dot_mps2": ("m/s^2", "its time derivative"),
+    "phi_d_rad": ("rad", "roll command"),
+    "theta_d_rad": ("rad", "pitch command"),
+    "psi_d_rad": ("rad", "yaw command"),
+    "V_lo_mps": ("m/s", "speed band, lower limit (uavs[i].bands.speed_mps)"),
+    "V_hi_mps": ("m/s", "speed band, upper limit"),
+    "phi_lo_rad": ("rad", "roll band, lower limit"),
+    "phi_hi_rad": ("rad", "roll band, upper limit"),
+    "theta_lo_rad": ("rad", "pitch band, lower limit"),
+    "theta_hi_rad": ("rad", "pitch band, upper limit"),
+    "psi_lo_rad": ("rad", "yaw band, lower limit"),
+    "psi_hi_rad": ("rad", "yaw band, upper limit"),
+    "Tx_held_N": ("N", "thrust applied over the step (the last value sent)"),
+    "da_held_rad": ("rad", "aileron applied over the step"),
+    "de_held_rad": ("rad", "elevator applied over the step"),
+    "dr_held_rad": ("rad", "rudder applied over the step"),
+}
+EVENT_DESCRIPTIONS = {
+    "t_s": ("s", "time of the transmission"),
+    "uav": ("1", "UAV number, 1..N"),
+    "channel": ("", "'thrust' or 'surfaces'"),
+    "Tx_N": ("N", "thrust sent (blank on a surfaces row)"),
+    "da_rad": ("rad", "aileron sent (blank on a thrust row)"),
+    "de_rad": ("rad", "elevator sent (blank on a thrust row)"),
+    "dr_rad": ("rad", "rudder sent (blank on a thrust row)"),
+}
 
 
 class Setup(NamedTuple):
@@ -239,6 +271,15 @@ def _write_events_python(path: Path, rec: ArrayRecorder) -> None:
     path.write_text("\n".join(lines) + "\n")
 
 
+def fly_into(setup: Setup, plant, rec: ArrayRecorder, on_step=None):
+    """The closed loop of ``setup`` on ``plant``, recorded into ``rec`` (no files);
+    ``on_step(k, ...)`` as for run_closed_loop. Raises SimulationStopped."""
+    scen = setup.scenario
+    return run_closed_loop(plant, setup.controller, setup.thrust_trigger, setup.surface_trigger,
+                           setup.grid, scen.initial_states(), setup.disturbances, setup.bands,
+                           recorder=rec, on_step=on_step, stop_on_band_exit=scen.stop_on_band_exit)
+
+
 def fly(setup: Setup, plant, out: Path, on_step=None):
     """The closed loop on ``plant`` with its logs: log.csv is written while the run goes
     on (a block every LOG_BLOCK_STEPS steps, on a background thread), the rest of it and
@@ -263,10 +304,7 @@ def fly(setup: Setup, plant, out: Path, on_step=None):
     stop = None
     with StreamingTableCSV(out / "log.csv", LOG_HEADER, int_columns=(1,)) as log:
         try:
-            run_closed_loop(plant, setup.controller, setup.thrust_trigger, setup.surface_trigger,
-                            setup.grid, scen.initial_states(), setup.disturbances, setup.bands,
-                            recorder=rec, on_step=step_done,
-                            stop_on_band_exit=scen.stop_on_band_exit)
+            fly_into(setup, plant, rec, step_done)
         except SimulationStopped as exc:
             stop = exc
         except KeyboardInterrupt:
