@@ -206,9 +206,9 @@ def default_run_dir(setup: runner.Setup) -> Path:
 
 
 class Result:
-    """A closed-loop run held in memory (from :func:`simulate`).
+    """A closed-loop run held in memory (made by :func:`simulate`).
 
-    Attributes
+    Parameters
     ----------
     setup : Setup
         What was flown (``setup.scenario`` the Scenario).
@@ -216,6 +216,9 @@ class Result:
         The raw per-step arrays, full precision.
     stop : Exception or None
         What ended the run early (a SimulationStopped), None if it completed.
+
+    Attributes
+    ----------
     meta : dict
         meta.json: scenario, plant, environment, trigger, controller, completed,
         stop_reason, ...
@@ -248,7 +251,7 @@ class Result:
     def log(self) -> pd.DataFrame:
         """log.csv as a DataFrame: one row per logged step and UAV, columns LOG_HEADER."""
         header, table = self._log_table
-        frame = pd.DataFrame(as_written(table), columns=list(header))
+        frame = pd.DataFrame(as_written(table), columns=list(header), copy=False)
         frame["uav"] = frame["uav"].astype(np.int64)
         return frame
 

@@ -6,7 +6,17 @@ from pathlib import Path
 
 
 class ConfigError(Exception):
-    """Bad input: names the file, the field and what is wrong (exit status 2)."""
+    """Bad input: names the file, the field and what is wrong (exit status 2).
+
+    Parameters
+    ----------
+    path : str or Path
+        The file (or the option, '--set').
+    field : str
+        The field at fault, dotted ('uavs[1].V_mps'); '' for the file as a whole.
+    reason : str
+        What is wrong.
+    """
 
     def __init__(self, path: Path | str, field: str, reason: str):
         self.path = str(path)

@@ -250,6 +250,9 @@ class Analysis(_Strict):
 
 
 class Scenario(_Strict):
+    """A scenario file, validated and immutable (:func:`load`); SI units inside except
+    where a field's name says otherwise (``_deg``). :meth:`with_changes` makes changed copies."""
+
     name: str
     description: str = ""
     aircraft: str = "ptetc_uav"
@@ -309,6 +312,7 @@ class Scenario(_Strict):
                               getattr(err, "reason", str(err))) from None
 
     def disturbance_model(self):
+        """The disturbances d_v, d_w of the ``disturbances`` section (world.disturbances)."""
         from ptetc_fdm.world.disturbances import Disturbances
         try:
             return Disturbances.from_data(self.disturbances.d_v_mps2, self.disturbances.d_w_radps2, self.n_uav)

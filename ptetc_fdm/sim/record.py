@@ -508,14 +508,18 @@ def _as_written(x, out, todo):
         out[i] = m if v > 0.0 else -m
 
 
-def as_written(values: np.ndarray) -> np.ndarray:
+def as_written(values: np.ndarray, chunk_values: int = 1 << 20) -> np.ndarray:
     """The values a CSV of this module holds: each float as ``float('%.10g' % x)``, what
-    pandas reads back from the file (a new float64 array of the same shape)."""
+    pandas reads back from the file (a new float64 array of the same shape). Chunks of
+    ``chunk_values`` on up to 4 threads (the kernel releases the GIL)."""
     x = np.ascontiguousarray(values, dtype=np.float64)
     flat = x.reshape(-1)
     out = np.empty_like(flat)
     todo = np.zeros(flat.shape[0], dtype=np.bool_)
-    _as_written(flat, out, todo)
+    parts = [slice(i, i + chunk_values) for i in range(0, flat.shape[0], chunk_values)]
+    with ThreadPoolExecutor(max_workers=min(4, os.cpu_count() or 1, max(1, len(parts)))) as pool:
+        for done in [pool.submit(_as_written, flat[p], out[p], todo[p]) for p in parts]:
+            done.result()
     for i in np.flatnonzero(todo):
         out[i] = float(FLOAT_FORMAT % flat[i])
     return out.reshape(x.shape)
