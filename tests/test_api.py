@@ -17,7 +17,7 @@ import ptetc_fdm
 from ptetc_fdm import api
 from ptetc_fdm.analysis.summary import summarize
 from ptetc_fdm.cli import main, parse_settings
-from ptetc_fdm.control.ptetc import SIGNAL_DESCRIPTIONS, SIGNAL_NAMES
+from ptetc_fdm.control.law_types import SIGNAL_DESCRIPTIONS, SIGNAL_NAMES
 from ptetc_fdm.errors import ConfigError
 from ptetc_fdm.plants.base import OBS_DESCRIPTIONS, OBS_NAMES
 from ptetc_fdm.sim import runner
