@@ -5,14 +5,16 @@
 In one process: ptetc_fdm.simulate, then the first .log (the DataFrame of log.csv's
 values) and .summary. Against it, `ptetc run --quiet` in a new process (start-up,
 loop, log.csv and events.csv, the summary read back from them, four figures), into
-a temporary directory. Each time is the best of --repeat; the load average is printed
-beside (the machine may be shared).
+a temporary directory. Each time is the best of --repeat, wall clock and CPU (all
+threads; CPU time suffers less when the machine is shared); the load average is printed
+beside.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -21,24 +23,29 @@ import time
 import ptetc_fdm
 
 
-def in_memory(scenario, plant: str) -> tuple[float, float, float]:
-    """Seconds for simulate, the first .log, the first .summary."""
-    t0 = time.perf_counter()
+def in_memory(scenario, plant: str) -> tuple[float, float, float, float]:
+    """Wall seconds for simulate, the first .log, the first .summary; CPU seconds of all three."""
+    c0, t0 = time.process_time(), time.perf_counter()
     res = ptetc_fdm.simulate(scenario, plant=plant)
     t1 = time.perf_counter()
     res.log
     t2 = time.perf_counter()
     res.summary
-    return t1 - t0, t2 - t1, time.perf_counter() - t2
+    return t1 - t0, t2 - t1, time.perf_counter() - t2, time.process_time() - c0
 
 
-def cli(path: str, plant: str, out: str) -> float:
-    """Wall seconds of `ptetc run` in a new process."""
+def _children_cpu() -> float:
+    use = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return use.ru_utime + use.ru_stime
+
+
+def cli(path: str, plant: str, out: str) -> tuple[float, float]:
+    """Wall and CPU seconds of `ptetc run` in a new process."""
     ptetc = os.path.join(os.path.dirname(sys.executable), "ptetc")
-    t0 = time.perf_counter()
+    c0, t0 = _children_cpu(), time.perf_counter()
     subprocess.run([ptetc, "run", path, "--plant", plant, "--out", out, "--quiet"],
                    check=True, capture_output=True)
-    return time.perf_counter() - t0
+    return time.perf_counter() - t0, _children_cpu() - c0
 
 
 def main() -> int:
@@ -49,13 +56,17 @@ def main() -> int:
     args = parser.parse_args()
     scenario = ptetc_fdm.load(args.scenario)
     print(f"{args.scenario}, best of {args.repeat}, {os.cpu_count()} cores")
-    print(f"{'plant':>8} {'simulate':>9} {'.log':>6} {'.summary':>9} {'in memory':>10} {'ptetc run':>10}")
+    print(f"{'':>8} {'in memory, wall':^40} {'ptetc run':^22}")
+    print(f"{'plant':>8} {'simulate':>9} {'.log':>6} {'.summary':>9} {'total':>7} {'CPU':>7} "
+          f"{'wall':>10} {'CPU':>9}")
     with tempfile.TemporaryDirectory() as tmp:
         for plant in args.plants:
-            mem = min((in_memory(scenario, plant) for _ in range(args.repeat)), key=sum)
-            run = min(cli(args.scenario, plant, os.path.join(tmp, plant)) for _ in range(args.repeat))
-            print(f"{plant:>8} {mem[0]:>7.2f} s {mem[1]:>4.2f} s {mem[2]:>7.2f} s {sum(mem):>8.2f} s "
-                  f"{run:>8.2f} s")
+            mem = [in_memory(scenario, plant) for _ in range(args.repeat)]
+            wall = min(mem, key=lambda m: sum(m[:3]))
+            run = [cli(args.scenario, plant, os.path.join(tmp, plant)) for _ in range(args.repeat)]
+            print(f"{plant:>8} {wall[0]:>7.2f} s {wall[1]:>4.2f} s {wall[2]:>7.2f} s {sum(wall[:3]):>5.2f} s "
+                  f"{min(m[3] for m in mem):>5.2f} s {min(r[0] for r in run):>8.2f} s "
+                  f"{min(r[1] for r in run):>7.2f} s")
     print("load average (1, 5, 15 min): " + ", ".join(f"{x:.1f}" for x in os.getloadavg()))
     return 0
 

@@ -136,7 +136,7 @@ def _fly(setup: runner.Setup, progress: bool) -> Result:
                        scen.aircraft)
     try:
         runner.fly_into(setup, plant, rec, None if tick is None else lambda k, *_: tick(k))
-    except Exception as exc:  # noqa: BLE001 - kept with the partial result; simulate re-raises
+    except BaseException as exc:  # noqa: BLE001 - kept with the partial result; simulate re-raises
         stop = exc
     finally:
         plant.close()

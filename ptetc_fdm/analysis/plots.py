@@ -93,7 +93,7 @@ def _save(fig, path):
     return path
 
 
-def plot_states_with_bands(runs, path: Path, zoom_s: float | None = 1.0) -> None:
+def plot_states_with_bands(runs, path: Path, zoom_s: float | None = 1.0):
     """Fig. 2a-d / Fig. 3: speed and attitudes of every UAV, their references and bands.
 
     ``runs`` is a list of (label, log DataFrame); several runs are overlaid (solid,
@@ -136,7 +136,7 @@ def plot_states_with_bands(runs, path: Path, zoom_s: float | None = 1.0) -> None
     return _save(fig, path)
 
 
-def plot_tracking_errors(runs, path: Path, bands: dict, tc: float, zoom_s: float | None = 1.0) -> None:
+def plot_tracking_errors(runs, path: Path, bands: dict, tc: float, zoom_s: float | None = 1.0):
     """Fig. 2e-h: tracking errors x_i - x_d of every UAV, with the settling band, Tc and
     (in the zoom on the first ``zoom_s`` seconds) the paper's 0.6 s."""
     zoom = _zoom(runs, zoom_s)
@@ -173,7 +173,7 @@ def plot_tracking_errors(runs, path: Path, bands: dict, tc: float, zoom_s: float
     return _save(fig, path)
 
 
-def plot_inter_event_times(runs_events, path: Path) -> None:
+def plot_inter_event_times(runs_events, path: Path):
     """Fig. 4: inter-event intervals of every UAV, thrust and surfaces."""
     fig, axes = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
     for ax, ch in zip(axes, ("thrust", "surfaces")):
@@ -202,7 +202,7 @@ def event_counts(events) -> dict:
     return {(int(u), ch): int(n) for (u, ch), n in events.groupby(["uav", "channel"]).size().items()}
 
 
-def plot_event_counts(counts: dict, path: Path, title: str = "Event counts") -> None:
+def plot_event_counts(counts: dict, path: Path, title: str = "Event counts"):
     """Fig. 5: event counts per UAV and channel; ``counts[label][(uav, channel)] = n``."""
     labels = list(counts)
     keys = sorted({k for c in counts.values() for k in c})
