@@ -175,7 +175,7 @@ def run(scenario: Scenario | runner.Setup, out: str | Path, plant: str | None = 
         After writing the directory, when the run stopped part-way (``ptetc run`` exits 1).
     """
     if format not in FORMATS:
-        raise ConfigError("--format", "", f"unknown format {format!r}; expected {', '.join(FORMATS)}")
+        raise ConfigError(out, "format", f"unknown format {format!r}; expected {', '.join(FORMATS)}")
     setup = _setup(scenario, plant=plant, trigger=trigger, environment=environment, controller=controller)
     if format == "csv":
         return runner.run(setup, Path(out), progress=progress)
