@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ptetc_fdm.analysis.summary import SUMMARY_FILE, require_pyarrow, summarize_tables
+from ptetc_fdm.analysis.summary import SUMMARY_FILE, require_pyarrow, summary_of
 from ptetc_fdm.control.law_types import SIGNAL_DESCRIPTIONS
 from ptetc_fdm.errors import ConfigError, SimulationStopped
 from ptetc_fdm.plants import make_plant
@@ -28,7 +28,7 @@ from ptetc_fdm.scenario import schema
 from ptetc_fdm.scenario.schema import Scenario
 from ptetc_fdm.sim import runner
 from ptetc_fdm.sim.loop import ArrayRecorder
-from ptetc_fdm.sim.record import as_written, write_table_csv
+from ptetc_fdm.sim.record import read_back, write_table_csv
 
 #: Formats of a run directory's log and events tables.
 FORMATS = ("csv", "parquet")
@@ -213,7 +213,7 @@ class Result:
     setup : Setup
         What was flown (``setup.scenario`` the Scenario).
     recorder : ArrayRecorder
-        The raw per-step arrays, full precision.
+        The run's per-step arrays (full precision).
     stop : Exception or None
         What ended the run early (a SimulationStopped), None if it completed.
 
@@ -232,7 +232,7 @@ class Result:
 
     def __init__(self, setup: runner.Setup, recorder: ArrayRecorder, stop: Exception | None):
         self.setup = setup
-        self.recorder = recorder
+        self._recorder = recorder
         self.stop = stop
         self.meta = runner._meta(setup, stop)
 
@@ -240,7 +240,7 @@ class Result:
         m = self.meta
         state = "completed" if self.completed else f"stopped: {m['stop_reason']}"
         return (f"<Result {m['scenario']} on {m['plant']}, {m['controller']}/{m['trigger']}, "
-                f"{self.recorder.n} steps, {state}>")
+                f"{self._recorder.n} steps, {state}>")
 
     @property
     def completed(self) -> bool:
@@ -251,33 +251,33 @@ class Result:
     def log(self) -> pd.DataFrame:
         """log.csv as a DataFrame: one row per logged step and UAV, columns LOG_HEADER."""
         header, table = self._log_table
-        frame = pd.DataFrame(as_written(table), columns=list(header), copy=False)
+        frame = pd.DataFrame(read_back(table), columns=list(header), copy=False)
         frame["uav"] = frame["uav"].astype(np.int64)
         return frame
 
     @cached_property
     def _log_table(self):
-        return runner.log_table(self.setup, self.recorder, self.setup.scenario.log_every)
+        return runner.log_table(self.setup, self._recorder, self.setup.scenario.log_every)
 
     @cached_property
     def events(self) -> pd.DataFrame:
         """events.csv as a DataFrame: one row per transmission, in time order, then UAV,
         thrust before surfaces; the other channel's values NaN."""
-        rec = self.recorder
+        rec = self._recorder
         n = rec.n
         k, i, ch = np.nonzero(np.stack([rec.fired_thrust[:n], rec.fired_surf[:n]], axis=-1))
         thrust = np.where(ch == 0, rec.thrust_held[k, i], np.nan)
         surf = np.where((ch == 1)[:, None], rec.surf_held[k, i], np.nan)
         cols = runner.EVENT_COLUMNS
-        return pd.DataFrame({cols[0]: as_written(rec.t[k]), cols[1]: (i + 1).astype(np.int64),
+        return pd.DataFrame({cols[0]: read_back(rec.t[k]), cols[1]: (i + 1).astype(np.int64),
                              cols[2]: np.array(["thrust", "surfaces"], dtype=object)[ch],
-                             cols[3]: as_written(thrust),
-                             **{c: as_written(surf[:, j]) for j, c in enumerate(cols[4:])}})
+                             cols[3]: read_back(thrust),
+                             **{c: read_back(surf[:, j]) for j, c in enumerate(cols[4:])}})
 
     @cached_property
     def summary(self) -> dict:
         """summary.json: settling, errors, band violations, events, effort per UAV and team."""
-        return summarize_tables(self.log, self.events, json.loads(json.dumps(self.meta)))
+        return summary_of(self.log, self.events, json.loads(json.dumps(self.meta)))
 
     def to_pandas(self) -> dict[str, pd.DataFrame]:
         """The results as DataFrames.
@@ -321,7 +321,7 @@ class Result:
         if format == "csv":
             header, table = self._log_table
             write_table_csv(out / "log.csv", header, table, int_columns=(1,))
-            runner.write_events(out / "events.csv", self.recorder)
+            runner.write_events(out / "events.csv", self._recorder)
         else:
             self.log.to_parquet(out / "log.parquet", index=False)
             self.events.to_parquet(out / "events.parquet", index=False)

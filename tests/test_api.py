@@ -21,7 +21,7 @@ from ptetc_fdm.control.law_types import SIGNAL_DESCRIPTIONS, SIGNAL_NAMES
 from ptetc_fdm.errors import ConfigError
 from ptetc_fdm.plants.base import OBS_DESCRIPTIONS, OBS_NAMES
 from ptetc_fdm.sim import runner
-from ptetc_fdm.sim.record import as_written
+from ptetc_fdm.sim.record import read_back
 
 PAPER = "scenarios/paper.yaml"
 
@@ -159,10 +159,10 @@ def test_as_written_is_what_python_formats_and_reads():
     x = np.concatenate([rng.standard_normal(20000) * 10.0 ** rng.integers(-40, 40, 20000),
                         np.arange(3000) * 0.001, [0.0, -0.0, np.inf, -np.inf, 1e-300, 5e-324,
                                                   1e300, 100.0, 1234500000.0, 9999999999.5]])
-    got = as_written(x)
+    got = read_back(x)
     assert np.array_equal(got, [float("%.10g" % v) for v in x])
     assert np.array_equal(np.signbit(got), np.signbit(x))
-    assert np.isnan(as_written(np.array([np.nan]))).all()
+    assert np.isnan(read_back(np.array([np.nan]))).all()
 
 
 # ---------------------------------------------------------------- --set

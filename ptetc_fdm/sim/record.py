@@ -484,7 +484,7 @@ _EXACT_P10 = np.array([10.0 ** k for k in range(23)])
 
 
 @kernel
-def _as_written(x, out, todo):
+def _read_back_g10(x, out, todo):
     """out = each value of x as '%.10g' and read back (correctly rounded), where a
     digit string M and an exponent |E| <= 22 make it one exact operation M * 10^E;
     todo marks the others (left to Python)."""
@@ -508,7 +508,7 @@ def _as_written(x, out, todo):
         out[i] = m if v > 0.0 else -m
 
 
-def as_written(values: np.ndarray, chunk_values: int = 1 << 20) -> np.ndarray:
+def read_back(values: np.ndarray, chunk_values: int = 1 << 20) -> np.ndarray:
     """The values a CSV of this module holds: each float as ``float('%.10g' % x)``, what
     pandas reads back from the file (a new float64 array of the same shape). Chunks of
     ``chunk_values`` on up to 4 threads (the kernel releases the GIL)."""
@@ -518,7 +518,7 @@ def as_written(values: np.ndarray, chunk_values: int = 1 << 20) -> np.ndarray:
     todo = np.zeros(flat.shape[0], dtype=np.bool_)
     parts = [slice(i, i + chunk_values) for i in range(0, flat.shape[0], chunk_values)]
     with ThreadPoolExecutor(max_workers=min(4, os.cpu_count() or 1, max(1, len(parts)))) as pool:
-        for done in [pool.submit(_as_written, flat[p], out[p], todo[p]) for p in parts]:
+        for done in [pool.submit(_read_back_g10, flat[p], out[p], todo[p]) for p in parts]:
             done.result()
     for i in np.flatnonzero(todo):
         out[i] = float(FLOAT_FORMAT % flat[i])
