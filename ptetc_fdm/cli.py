@@ -159,6 +159,8 @@ def _compare(args) -> int:
     scen = _scenario(args)
     if scen.controller is None:
         raise ConfigError(args.scenario, "controller", "a comparison needs a controller section")
+    if args.set and args.resume:       # meta.json does not record the changes
+        raise ConfigError("--resume", "", "cannot tell earlier runs from runs with these --set changes")
     out = Path(args.out) if args.out else Path("runs") / f"{scen.name}-compare"
     plants = tuple(args.plants.split(",")) if args.plants else PLANTS
     bad = [p for p in plants if p not in PLANTS]

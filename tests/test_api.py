@@ -212,6 +212,8 @@ def test_set_reaches_compare_and_crosscheck(short, tmp_path, monkeypatch):
     assert main(["crosscheck", "scenarios/crosscheck.yaml", "--out", str(tmp_path / "x"),
                  "--set", "dt_s=0.002"]) == 0
     assert seen["compare"].uavs[0].V_mps == 22.0 and seen["cross"].dt_s == 0.002
+    assert main(["compare", str(short[0]), "--out", str(tmp_path / "c"), "--resume",
+                 "--set", "uavs.0.V_mps=22"]) == 2
 
 
 # ---------------------------------------------------------------- the public face
