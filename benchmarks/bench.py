@@ -1,6 +1,6 @@
-"""The performance targets of issue 5, measured side by side in one process.
+"""The performance targets (issues 5, 9 and 10), measured side by side.
 
-    python benchmarks/bench.py [--repeat R] [--quick] [--no-startup]     (make bench)
+    python benchmarks/bench.py [--repeat R] [--quick] [--no-startup] [--no-cli]     (make bench)
 
 F is the floor of the JSBSim plant: the scenario's own FDMs (matched environment:
 4 substeps per step) stepped for all its steps by a bare loop that writes the 10
@@ -14,6 +14,13 @@ and events.csv at the end. Logging's share is that against the same loop recordi
 memory only.
 Start-up (imports, scenario, runner.build, the JSBSim model load, the compiled
 kernels loaded from numba's cache) is measured in a fresh process.
+
+In fresh processes too (unless --no-cli): the end-to-end `ptetc run` of the scenario
+on both plants (loop, logs, summary, figures; wall time, as a ratio to F, and peak
+RSS), the first run with an empty numba cache (NUMBA_CACHE_DIR a new temporary
+directory: every kernel a 0.05 s JSBSim run uses is compiled), and the peak RSS of the
+paper scenario over 60 s and 600 s on the analytic plant with log_every 100 (memory
+must not grow with the duration).
 
 Every timing is the minimum over --repeat interleaved repetitions (the machine may
 be shared); ratios are formed from those minima. Exit status 1 when a target is
@@ -37,7 +44,7 @@ if str(ROOT) not in sys.path:
 import numpy as np  # noqa: E402
 
 from benchmarks.scenarios import PAPER, paper, ring_team  # noqa: E402
-from ptetc_fdm import runner  # noqa: E402
+from ptetc_fdm.sim import runner  # noqa: E402
 from ptetc_fdm.plants import make_plant  # noqa: E402
 from ptetc_fdm.sim.loop import ArrayRecorder, run_closed_loop  # noqa: E402
 
@@ -45,8 +52,12 @@ TARGETS = {
     "jsbsim_run / F": 1.5,
     "analytic_run / F": 1.0,
     "per-UAV-step cost N=100 / N=3": 0.3,
-    "logging / JSBSim run": 0.10,
+    "logging / JSBSim run": 0.05,
     "start-up (s)": 3.0,
+    "ptetc run --plant jsbsim / F": 1.5,
+    "first run, empty cache (s)": 15.0,
+    "peak RSS 600 s analytic (MB)": 400.0,
+    "peak RSS 600 s / 60 s": 1.1,
 }
 
 
@@ -56,8 +67,8 @@ def loop_only(setup, plant):
     rec = ArrayRecorder(setup.grid.shape[0], scen.n_uav)
     t0 = time.perf_counter()
     res = run_closed_loop(plant, setup.controller, setup.thrust_trigger, setup.surface_trigger,
-                          setup.grid, scen.initial_states(), setup.disturbances, setup.bands,
-                          recorder=rec, stop_on_band_exit=scen.stop_on_band_exit)
+                          setup.grid, scen.initial_states(), None, None, recorder=rec,
+                          stop_on_band_exit=scen.stop_on_band_exit, inputs=setup.inputs)
     elapsed = time.perf_counter() - t0
     if res.stopped:
         raise SystemExit(f"bench: the run stopped early: {res.stopped}")
@@ -121,7 +132,7 @@ def scaling(sizes, duration_s, repeat):
             t0 = time.perf_counter()
             res = run_closed_loop(plant, setup.controller, setup.thrust_trigger,
                                   setup.surface_trigger, setup.grid, scen.initial_states(),
-                                  setup.disturbances, setup.bands, recorder=rec)
+                                  None, None, recorder=rec, inputs=setup.inputs)
             best = min(best, time.perf_counter() - t0)
             if res.stopped:
                 raise SystemExit(f"bench: ring of {n} stopped: {res.stopped}")
@@ -156,11 +167,92 @@ def startup(plant: str, out: Path, repeat: int) -> tuple[float, float]:
     return best
 
 
+def cpu_model() -> str:
+    """The CPU's model name (/proc/cpuinfo), or the platform's processor string."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    import platform
+
+    return platform.processor() or "unknown CPU"
+
+
+# `ptetc` in a fresh process that reports its peak RSS: VmHWM of its own memory map (the
+# rusage of a child counts the RSS of the process it was forked from, this one's).
+_CLI = r"""
+import atexit, resource, sys
+def peak():
+    kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    try:
+        kb = next(int(l.split()[1]) for l in open("/proc/self/status") if l.startswith("VmHWM:"))
+    except (OSError, StopIteration):
+        pass
+    sys.stderr.write(f"\nPEAK_KB {kb}\n")
+atexit.register(peak)
+from ptetc_fdm.cli import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+def child(args, env=None) -> tuple[float, float]:
+    """(wall s, peak RSS MB) of `ptetc args...` in a fresh process; exits if it fails."""
+    with tempfile.TemporaryFile() as err:
+        t0 = time.perf_counter()
+        proc = subprocess.run([sys.executable, "-c", _CLI, *map(str, args)], env=env, cwd=ROOT,
+                              stdout=subprocess.DEVNULL, stderr=err)
+        wall = time.perf_counter() - t0
+        err.seek(0)
+        text = err.read().decode(errors="replace")
+    if proc.returncode != 0:
+        raise SystemExit(f"bench: ptetc {' '.join(map(str, args))} failed ({proc.returncode}): {text[-500:]}")
+    return wall, int(text.rsplit("PEAK_KB", 1)[1].split()[0]) / 1024.0
+
+
+def scenario_file(tmp: Path, seconds: float | None, log_every: int | None = None) -> Path:
+    """The paper scenario file with another duration and log_every."""
+    text = PAPER.read_text()
+    lines = []
+    for line in text.splitlines():
+        if seconds is not None and line.startswith("duration_s:"):
+            line = f"duration_s: {seconds}"
+        if log_every is not None and line.startswith("log_every:"):
+            line = f"log_every: {log_every}"
+        lines.append(line)
+    path = tmp / f"paper_{seconds}_{log_every}.yaml"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def cli_runs(tmp: Path, seconds: float | None, repeat: int) -> dict:
+    """End-to-end `ptetc run` per plant (best wall of ``repeat``, its peak RSS), the first
+    run with an empty cache, and the peak RSS over 60 s and 600 s (analytic, log_every 100)."""
+    ptetc = ["run"]
+    out = {}
+    scen = scenario_file(tmp, seconds)
+    for plant in ("jsbsim", "analytic"):
+        runs = [child(ptetc + [str(scen), "--plant", plant, "--out", str(tmp / f"cli_{plant}_{r}"), "--quiet"])
+                for r in range(repeat)]                 # (a new directory each: a used --out is refused)
+        out[plant] = min(runs)
+    cache = Path(tempfile.mkdtemp(prefix="ptetc_numba_cache_"))
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache)}
+    out["cold"] = child(ptetc + [str(scenario_file(tmp, 0.05)), "--plant", "jsbsim",
+                                 "--out", str(tmp / "cli_cold"), "--quiet"], env=env)
+    for seconds_long in (60.0, 600.0):
+        out[seconds_long] = child(ptetc + [str(scenario_file(tmp, seconds_long, 100)), "--plant", "analytic",
+                                           "--out", str(tmp / f"cli_{seconds_long:g}s"), "--quiet"])
+    return out
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--repeat", type=int, default=3, help="repetitions (the minimum counts)")
     ap.add_argument("--quick", action="store_true", help="a 10 s paper scenario (F scales with it)")
     ap.add_argument("--no-startup", action="store_true", help="skip the fresh-process start-up")
+    ap.add_argument("--no-cli", action="store_true",
+                    help="skip the end-to-end CLI runs, the empty-cache compile and the memory runs")
     args = ap.parse_args(argv)
     duration = 10.0 if args.quick else None
     scen = paper(duration)
@@ -198,6 +290,7 @@ def main(argv=None) -> int:
               f"analytic run {t['ana run']:.2f} s", flush=True)
     scal = scaling((3, 10, 30, 100), 1.0 if args.quick else 2.0, max(args.repeat, 5))
     st = (np.nan, np.nan) if args.no_startup else startup("jsbsim", tmp / "startup", args.repeat)
+    cli = None if args.no_cli else cli_runs(tmp, duration, args.repeat)
 
     F = t["F"]
     got = {
@@ -206,11 +299,16 @@ def main(argv=None) -> int:
         "per-UAV-step cost N=100 / N=3": scal[100] / scal[3],
         "logging / JSBSim run": t["jsb run"] / t["jsb loop"] - 1.0,
         "start-up (s)": st[0],
+        "ptetc run --plant jsbsim / F": np.nan if cli is None else cli["jsbsim"][0] / t["F"],
+        "first run, empty cache (s)": np.nan if cli is None else cli["cold"][0],
+        "peak RSS 600 s analytic (MB)": np.nan if cli is None else cli[600.0][1],
+        "peak RSS 600 s / 60 s": np.nan if cli is None else cli[600.0][1] / cli[60.0][1],
     }
     us = 1e6 / n_steps
     size = (tmp / "jsbsim" / "log.csv").stat().st_size / 1e6
     print()
-    print(f"machine: {os.cpu_count()} cores, Python {sys.version.split()[0]}, numpy {np.__version__}")
+    print(f"machine: {cpu_model()}, {os.cpu_count()} cores, Python {sys.version.split()[0]}, "
+          f"numpy {np.__version__}")
     print(f"paper scenario: 3 UAVs, {scen.duration_s:g} s, dt {scen.dt_s * 1e3:g} ms ({n_steps} steps), "
           f"trigger {jsb.thrust_trigger.name}, log_every {scen.log_every} (log.csv {size:.0f} MB); "
           f"best of {args.repeat}")
@@ -227,6 +325,16 @@ def main(argv=None) -> int:
     if not args.no_startup:
         print(f"  start-up, fresh process (imports, scenario, build, JSBSim load, cached kernels, 1 step): "
               f"{st[0]:.2f} s wall ({st[1]:.2f} s inside Python)")
+    if cli is not None:
+        print("  fresh processes (`ptetc run`, wall time and peak RSS):")
+        for plant in ("jsbsim", "analytic"):
+            wall, rss = cli[plant]
+            print(f"    ptetc run --plant {plant:8s} {wall:7.2f} s  = {wall / F:.2f} F   peak RSS {rss:6.0f} MB")
+        wall, rss = cli["cold"]
+        print(f"    first run, empty numba cache (0.05 s, jsbsim) {wall:6.2f} s   peak RSS {rss:6.0f} MB")
+        for seconds_long in (60.0, 600.0):
+            wall, rss = cli[seconds_long]
+            print(f"    {seconds_long:3.0f} s analytic, log_every 100  {wall:7.2f} s   peak RSS {rss:6.0f} MB")
     print()
     failed = []
     for name, limit in TARGETS.items():

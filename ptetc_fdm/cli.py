@@ -63,8 +63,11 @@ def _crosscheck(args) -> int:
 def _run(args) -> int:
     from ptetc_fdm import api
     from ptetc_fdm.analysis.summary import format_summary
+    from ptetc_fdm.sim import resources
 
-    setup = api.build(_scenario(args), plant=args.plant, trigger=args.trigger,
+    scen = _scenario(args)
+    resources.check_log_size(scen, resources.max_log_bytes(args.max_log_size))
+    setup = api.build(scen, plant=args.plant, trigger=args.trigger,
                       environment=args.environment, controller=args.controller)
     out = Path(args.out) if args.out else api.default_run_dir(setup)
     try:
@@ -232,6 +235,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--controller", choices=("ptetc", "baseline"),
                    help="the law (default: the scenario's controller.law)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--max-log-size", metavar="SIZE",
+                   help="refuse a run whose log.csv would be larger (bytes, or with k, M, G, T; "
+                        "default $PTETC_MAX_LOG_BYTES, else 2G)")
     _aircraft_dir_option(p)
     p.add_argument("--format", choices=("csv", "parquet"), default="csv",
                    help="log and events tables (default csv; parquet needs pyarrow)")
@@ -284,8 +290,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     from ptetc_fdm.aircraft.params import searching
+    from ptetc_fdm.jit import announce_compilation
 
     args = build_parser().parse_args(argv)
+    announce_compilation()
     try:
         with searching(getattr(args, "aircraft_dir", [])):
             return args.func(args)

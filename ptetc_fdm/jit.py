@@ -207,6 +207,39 @@ def kernel(func=None, *, inline: bool = False):
     return compile if func is None else compile(func)
 
 
+#: What compiling every kernel a run uses takes on the development machine (docs/performance.md).
+COMPILE_SECONDS = 30
+_announcing = False
+
+
+def announce_compilation() -> None:
+    """Write one line on stderr when numba starts compiling a kernel for the first
+    time in this process (a fresh clone, or after an edit of a kernel source): loading
+    kernels from the cache says nothing. Installed once per process."""
+    global _announcing
+    if _announcing:
+        return
+    _announcing = True
+    from numba.core import event
+
+    class Notice(event.Listener):
+        said = False
+
+        def on_start(self, ev):
+            if not Notice.said:
+                Notice.said = True
+                try:                            # (stderr as it is now; a notice never fails a run)
+                    print(f"ptetc: compiling kernels (first run only, ~{COMPILE_SECONDS} s)",
+                          file=sys.stderr, flush=True)
+                except (OSError, ValueError):
+                    pass
+
+        def on_end(self, ev):
+            pass
+
+    event.register("numba:compile", Notice())
+
+
 def is_compiled(func) -> bool:
     """True when ``func`` is a numba dispatcher (False under NUMBA_DISABLE_JIT=1)."""
     return hasattr(func, "py_func")

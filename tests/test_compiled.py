@@ -390,14 +390,13 @@ def test_run_logs_are_the_old_bytes(tmp_path):
     record.write_table_csv(tmp_path / "log.csv", header, table, int_columns=(1,))
     record.savetxt_reference(tmp_path / "ref.csv", header, table, int_columns=(1,))
     assert (tmp_path / "log.csv").read_bytes() == (tmp_path / "ref.csv").read_bytes()
-    runner.write_events(tmp_path / "events.csv", rec)
-    runner._write_events_python(tmp_path / "events_ref.csv", rec)
-    assert (tmp_path / "events.csv").read_bytes() == (tmp_path / "events_ref.csv").read_bytes()
+    assert runner.events_bytes(rec) == runner._events_bytes_python(rec)
     rec.surf_held[7, 1, 2] = 12345678905.0               # a rounding tie: Python formats it
     rec.fired_surf[7, 1] = True
+    assert runner.events_bytes(rec) == runner._events_bytes_python(rec)
     runner.write_events(tmp_path / "events.csv", rec)
-    runner._write_events_python(tmp_path / "events_ref.csv", rec)
-    assert (tmp_path / "events.csv").read_bytes() == (tmp_path / "events_ref.csv").read_bytes()
+    assert (tmp_path / "events.csv").read_bytes() == (runner.EVENTS_HEADER
+                                                       + runner._events_bytes_python(rec))
 
 
 def test_log_every_decimates_the_time_series_not_the_events(tmp_path):

@@ -134,3 +134,24 @@ def test_index_of_an_older_layout_is_not_read(tmp_path):
     new, err = fly(tmp_path)
     assert new["dir"] != old["dir"] and new["hits"] == 0 and err == []
     assert [p.name for p in (pkg / "__pycache__").iterdir()] == [Path(new["dir"]).name]
+
+
+_NOTICE = r"""
+import sys
+import numba
+from ptetc_fdm.jit import announce_compilation
+announce_compilation()
+announce_compilation()                    # installed once
+if sys.argv[1] == "compile":
+    numba.njit(lambda x: x + 1)(1)
+    numba.njit(lambda x: x * 2.0)(1.5)
+"""
+
+
+def test_one_line_while_kernels_compile_none_otherwise():
+    def stderr(mode):
+        return subprocess.run([sys.executable, "-c", _NOTICE, mode], capture_output=True,
+                              text=True, check=True).stderr.splitlines()
+    lines = stderr("compile")
+    assert len(lines) == 1 and lines[0].startswith("ptetc: compiling kernels (first run only, ~")
+    assert stderr("nothing") == []

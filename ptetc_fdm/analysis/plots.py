@@ -84,6 +84,27 @@ def _window(arrs, t_max):
     return {c: v[:n] for c, v in arrs.items()}
 
 
+#: Points per drawn line at most: a longer series is drawn through the smallest and the
+#: largest sample of each of PLOT_POINTS / 2 equal runs of samples, in time order, which
+#: a figure 900-1300 pixels wide shows as the whole series (peaks included).
+PLOT_POINTS = 4000
+
+
+def _thin(t, y):
+    """(t, y) of a line to draw: itself up to PLOT_POINTS samples, else its min-max envelope."""
+    n = t.shape[0]
+    if n <= PLOT_POINTS:
+        return t, y
+    runs = PLOT_POINTS // 2
+    size = -(-n // runs)
+    padded = np.concatenate([y, np.full(runs * size - n, y[-1])]).reshape(runs, size)
+    start = np.arange(runs) * size
+    lo = np.minimum(start + np.argmin(padded, axis=1), n - 1)
+    hi = np.minimum(start + np.argmax(padded, axis=1), n - 1)
+    idx = np.unique(np.concatenate([[0, n - 1], lo, hi]))
+    return t[idx], y[idx]
+
+
 def _save(fig, path):
     """Write and close fig; returns path (with path None: keeps fig open and returns it)."""
     if path is None:
@@ -114,14 +135,14 @@ def plot_states_with_bands(runs, path: Path, zoom_s: float | None = 1.0):
             for r, (run_label, per) in enumerate(data):
                 for (uav, arrs), color in zip(per.items(), _uav_colors(len(per))):
                     a = _window(arrs, t_max)
-                    ax.plot(a["t_s"], a[col] * k, color=color, ls=_STYLES[r % 4], lw=1.2,
+                    ax.plot(*_thin(a["t_s"], a[col] * k), color=color, ls=_STYLES[r % 4], lw=1.2,
                             label=_tag(uav, run_label, len(runs)))
                     if r == 0:
-                        ax.plot(a["t_s"], a[lo_c] * k, color=color, lw=0.8, alpha=0.5, ls="-.")
-                        ax.plot(a["t_s"], a[hi_c] * k, color=color, lw=0.8, alpha=0.5, ls="-.")
+                        ax.plot(*_thin(a["t_s"], a[lo_c] * k), color=color, lw=0.8, alpha=0.5, ls="-.")
+                        ax.plot(*_thin(a["t_s"], a[hi_c] * k), color=color, lw=0.8, alpha=0.5, ls="-.")
                 if r == 0:
                     a = _window(next(iter(per.values())), t_max)
-                    ax.plot(a["t_s"], a[ref_c] * k, color="k", lw=1.0, ls=":", label="reference")
+                    ax.plot(*_thin(a["t_s"], a[ref_c] * k), color="k", lw=1.0, ls=":", label="reference")
             ax.set_ylabel(label)
             ax.set_xlabel("t [s]")
             ax.grid(alpha=0.3)
@@ -154,7 +175,7 @@ def plot_tracking_errors(runs, path: Path, bands: dict, tc: float, zoom_s: float
             for r, (run_label, per) in enumerate(data):
                 for (uav, arrs), color in zip(per.items(), _uav_colors(len(per))):
                     a = _window(arrs, t_max)
-                    ax.plot(a["t_s"], (a[col] - a[ref]) * k, color=color, ls=_STYLES[r % 4],
+                    ax.plot(*_thin(a["t_s"], (a[col] - a[ref]) * k), color=color, ls=_STYLES[r % 4],
                             lw=1.1, label=_tag(uav, run_label, len(runs)))
             ax.axhspan(-band, band, color="g", alpha=0.12, lw=0)
             if tc <= (zoom if j == 1 else t_end):
@@ -251,9 +272,18 @@ def run_labels(metas: list[dict], dirs: list[Path]) -> list[str]:
     return labels if len(set(labels)) == len(labels) else [Path(d).name for d in dirs]
 
 
-def plot_run_dir(run: Path, out: Path | None = None) -> list[Path]:
-    """The figure set of one run directory, into run/figures (or ``out``)."""
-    return plot_runs([run], out or Path(run) / "figures")
+def plot_run_dir(run: Path, out: Path | None = None, data=None) -> list[Path]:
+    """The figure set of one run directory, into run/figures (or ``out``); from ``data``
+    (the ``log`` and ``events`` the run kept in memory, with the directory's meta.json)
+    instead of the CSVs when given."""
+    if data is None:
+        return plot_runs([run], out or Path(run) / "figures")
+    import json
+
+    meta = json.loads((Path(run) / "meta.json").read_text())
+    label = run_labels([meta], [Path(run)])[0]
+    return plot_run_figures([(label, data.log)], [(label, data.events)], out or Path(run) / "figures",
+                            meta["settle_bands"], meta["prescribed_time_s"])
 
 
 def plot_runs(runs: list[Path], out: Path, labels: list[str] | None = None) -> list[Path]:

@@ -33,6 +33,7 @@ import numpy as np
 import pandas as pd
 
 from ptetc_fdm.analysis import files
+from ptetc_fdm.control.law_types import SIGNAL_NAMES
 from ptetc_fdm.errors import ConfigError
 from ptetc_fdm.plants import OBS_NAMES
 
@@ -60,6 +61,11 @@ EVENT_REQUIRED = ("t_s", "uav", "channel")
 #: The top-level keys of every summary (summary.json is checked for them).
 SUMMARY_KEYS = ("scenario", "plant", "environment", "trigger", "controller", "completed", "stop_reason",
                 "t_end_s", "dt_s", "log_every", "settle_bands", "prescribed_time_s", "uavs", "team")
+#: The columns of log.csv the summary and the figures read, in the file's order (a run
+#: keeps these in memory, as the file gives them back, instead of reading log.csv again):
+#: LOG_REQUIRED and the adaptive estimates.
+KEPT_COLUMNS = LOG_REQUIRED[:-4] + tuple(
+    c for c in SIGNAL_NAMES if c == "T_cmd_N" or c.endswith("_cmd_rad") or c.startswith(("lam_", "g_hat")))
 
 
 def run_dir(path: Path) -> Path:
@@ -225,8 +231,8 @@ def summarize(run: Path, settle_bands: dict | None = None,
 
 
 def summary_of(log: pd.DataFrame, events: pd.DataFrame, meta: dict) -> dict:
-    """The summary of a run's log and events tables and its meta.json dict (as
-    :func:`read_run` returns them)."""
+    """The summary of a run's log (at least :data:`KEPT_COLUMNS`), events (t_s, uav,
+    channel) and meta (as :func:`read_run` gives them)."""
     bands = meta["settle_bands"]
     tc = meta["prescribed_time_s"]
     dt = meta.get("dt_s")
@@ -332,8 +338,14 @@ def team_summary(summary: dict) -> dict:
     return out
 
 
-def write_summary(run: Path) -> dict:
-    summary = summarize(run)
+def write_summary(run: Path, data=None) -> dict:
+    """summary.json of a run directory, from its files, or from ``data`` (the
+    ``log`` and ``events`` a run kept in memory, with the directory's meta.json): the
+    same dict either way."""
+    if data is None:
+        summary = summarize(run)
+    else:
+        summary = summary_of(data.log, data.events, files.read_meta(run_dir(run)))
     (run_dir(run) / SUMMARY_FILE).write_text(json.dumps(summary, indent=2) + "\n")
     return summary
 

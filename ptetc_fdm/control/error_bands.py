@@ -18,9 +18,10 @@ from ptetc_fdm.control.law_types import (
 )
 
 def error_bands(state_bands: StateBands, refs: ReferenceSamples, graph: Graph, gains: Gains,
-                mapping: str = BAND_MAPPING_NETWORK) -> ErrorBands:
+                mapping: str = BAND_MAPPING_NETWORK, k0: int = 0) -> ErrorBands:
     """Map the state bands lo < x < hi around the reference x_d to consensus-error
-    bands -m1 < e < m2 (eq. 24, 29), on the whole grid.
+    bands -m1 < e < m2 (eq. 24, 29), on the grid (or the part of it from step ``k0``
+    on: the error names the step).
 
     With L = x_d - lo, U = hi - x_d (K, N):
 
@@ -69,7 +70,7 @@ def error_bands(state_bands: StateBands, refs: ReferenceSamples, graph: Graph, g
     if bad.size:
         k, i, j = bad[0]
         raise ValueError(
-            f"error band of UAV {i + 1} {BAND_VARIABLES[j]} is empty at grid step {k} with the "
+            f"error band of UAV {i + 1} {BAND_VARIABLES[j]} is empty at grid step {k0 + k} with the "
             f"'{mapping}' mapping: reduce beta2/beta4 or widen the neighbours' bands")
     return eb
 

@@ -345,7 +345,11 @@ class PTETCController:
         a1..a4 of the triggers in use (see :meth:`Thresholds` and
         :func:`thresholds_from_triggers`); the law's compensation terms use them.
     refs : ReferenceSamples, error_bands : ErrorBands
-        Sampled on the run's time grid (step k uses row k).
+        Sampled on the run's time grid (step k uses row k), or error_bands on its first
+        steps only: a long run then hands them over block by block (:meth:`load_block`),
+        and refs may cover those first steps only too.
+    band_mapping : str
+        How :meth:`load_block` maps state bands to error bands (:func:`error_bands`).
     dt : float
         The control step (s), the plant's step.
     surface_law, neighbour, filter_init : str
@@ -368,7 +372,8 @@ class PTETCController:
                  surface_law: str = "certainty_equivalence", neighbour: str = "model",
                  filter_init: str = "rate", cross_term: bool = True, gain_cap: float = 0.0,
                  g_hat0: float = 0.0,
-                 lam_v0: float = 0.0, lam_w0: float = 0.0, check_loop_gain: bool = True):
+                 lam_v0: float = 0.0, lam_w0: float = 0.0, check_loop_gain: bool = True,
+                 band_mapping: str = BAND_MAPPING_NETWORK):
         for name, value, table in (("surface_law", surface_law, SURFACE_LAWS),
                                    ("neighbour", neighbour, NEIGHBOUR_MODES),
                                    ("filter_init", filter_init, FILTER_INITS)):
@@ -389,7 +394,7 @@ class PTETCController:
         self.constants = constants
         self.thresholds = Thresholds(*map(float, thresholds))
         self.refs = refs
-        self.bands = error_bands
+        self.band_mapping = band_mapping
         self.dt = float(dt)
         self.rbf_v = rbf_v
         self.rbf_w = rbf_w
@@ -409,7 +414,7 @@ class PTETCController:
                 f"neighbour loop gain {self.loop_gain:.3f} >= 1: the speed law would amplify "
                 "its neighbours' thrust steps (reduce beta2, a1, or use neighbour: none)")
         # The same parameters packed for the compiled per-step call (kernel_step).
-        n, k_grid = self.n_uav, refs.V_d.shape[0]
+        n, k_grid = self.n_uav, error_bands.m1.shape[0]
         c, th, o = constants, self.thresholds, self.options
         cf = np.array([self.dt, c.mu, c.Tc, c.Tf, c.varsigma, c.iota, th.a1, th.a2, th.a3,
                        th.a4, o.surface_law, o.neighbour, o.filter_init, o.cross_term,
@@ -427,15 +432,54 @@ class PTETCController:
         o_seg = self._lay[_SEG, 0]
         self._segs = self._ipar[o_seg:o_seg + k_grid]           # a view: gain segment per step
         self._tab = np.empty((k_grid, 8 + 16 * n))
-        self._tab[:, 0], self._tab[:, 1] = refs.V_d, refs.V_d_dot
-        self._tab[:, 2:5], self._tab[:, 5:8] = refs.att_d, refs.att_d_dot
-        for q, arr in enumerate(error_bands):
-            self._tab[:, 8 + 4 * n * q:8 + 4 * n * (q + 1)] = np.asarray(arr).reshape(k_grid, 4 * n)
+        self._fill(0, error_bands, ReferenceSamples(*(a[:k_grid] for a in refs)))
         self._st = np.zeros(sum(_ST_SIZES) * n)
         self._steps = np.zeros(1, dtype=np.int64)
         self._views = getattr(_state_views, "py_func", _state_views)(self._st, n)
         self.signals, self.margins = self._views[6], self._views[7]
         self.reset()
+
+    def _fill(self, k0: int, eb: ErrorBands, r: ReferenceSamples) -> None:
+        """Rows of tab from step k0 on: the references r and the error bands eb (B rows each)."""
+        m, n = eb.m1.shape[0], self.n_uav
+        tab = self._tab[:m]
+        tab[:, 0], tab[:, 1] = r.V_d, r.V_d_dot
+        tab[:, 2:5], tab[:, 5:8] = r.att_d, r.att_d_dot
+        for q, arr in enumerate(eb):
+            tab[:, 8 + 4 * n * q:8 + 4 * n * (q + 1)] = np.asarray(arr).reshape(m, 4 * n)
+        self._k0 = k0
+        self.bands = ErrorBands(*(self._tab[:m, 8 + 4 * n * q:8 + 4 * n * (q + 1)].reshape(m, n, 4)
+                                  for q in range(4)))
+
+    @property
+    def block_steps(self) -> int:
+        """Steps of error bands the controller holds at a time."""
+        return self._tab.shape[0]
+
+    def load_block(self, k0: int, state_bands: StateBands, refs: ReferenceSamples | None = None) -> None:
+        """Hold the references and error bands of steps k0, k0 + 1, ... (at most
+        block_steps): the error bands mapped from ``state_bands`` (those steps' rows), the
+        references ``refs`` (the same rows; default: rows of the refs it was built with).
+        A long run's blocks, one at a time. Raises ValueError (naming the step) where a
+        band is empty."""
+        m = state_bands.lo.shape[0]
+        if m > self.block_steps:
+            raise ValueError(f"a block of {m} steps, the controller holds {self.block_steps}")
+        if refs is None:
+            if self.refs.V_d.shape[0] < k0 + m:
+                raise ValueError(f"the references of steps {k0}..{k0 + m - 1} are needed")
+            refs = ReferenceSamples(*(a[k0:k0 + m] for a in self.refs))
+        # A single row is mapped twice over: the product of one row may round differently
+        # from the same row in a longer block (BLAS), and the bits must not depend on
+        # where a block starts.
+        sb, rb = state_bands, refs
+        if m == 1 and k0 > 0:
+            sb = StateBands(*(np.concatenate([a, a]) for a in sb))
+            rb = ReferenceSamples(*(np.concatenate([a, a]) for a in rb))
+        eb = error_bands(sb, rb, self.graph, self.schedule.segments[0], self.band_mapping, k0)
+        self._fill(k0, ErrorBands(*(a[:m] for a in eb)), refs)
+        grid = (k0 + np.arange(m)) * self.dt
+        self._segs[:m] = np.maximum(self.schedule.schedule_indices(grid), 0)
 
     def reset(self):
         lam_v0, lam_w0, g_hat0 = self.init
@@ -470,8 +514,9 @@ class PTETCController:
         """Commands (Tx (N,), delta (N, 3)) for grid step k at time t; updates
         ``signals`` and ``margins`` and advances the law's states."""
         self.gains_at(t)
-        self._segs[k] = self._seg
-        thrust, delta, _, _ = kernel_step(k, obs, held_thrust, held_surf, *self.kernel_data())
+        self._segs[k - self._k0] = self._seg
+        thrust, delta, _, _ = kernel_step(k - self._k0, obs, held_thrust, held_surf,
+                                          *self.kernel_data())
         return thrust, delta
 
 def thresholds_from_triggers(thrust_trigger, surface_trigger) -> Thresholds:
@@ -488,11 +533,15 @@ def build_controller(aircraft: AircraftParams, graph: Graph, schedule: GainSched
     """Everything a run needs, from the scenario's pieces: maps the state bands to error
     bands (:func:`error_bands`), takes the law's thresholds from the triggers, and passes
     ``options`` (surface_law, neighbour, filter_init, cross_term, gain_cap, g_hat0,
-    lam_v0, lam_w0, check_loop_gain) to :class:`PTETCController`."""
+    lam_v0, lam_w0, check_loop_gain) to :class:`PTETCController`. ``state_bands`` may
+    cover the first steps only: the controller then holds error bands for that many
+    steps at a time (:meth:`PTETCController.load_block`)."""
     from ptetc_fdm.control.rbf import default_rate_net, default_speed_net
     graph = Graph(np.asarray(graph.adjacency, float), np.asarray(graph.leader, float))
-    eb = error_bands(state_bands, refs, graph, schedule.segments[0], band_mapping)
+    m = state_bands.lo.shape[0]
+    eb = error_bands(state_bands, ReferenceSamples(*(a[:m] for a in refs)), graph,
+                     schedule.segments[0], band_mapping)
     return PTETCController(aircraft, graph, schedule, constants,
                            thresholds_from_triggers(thrust_trigger, surface_trigger), refs, eb,
                            dt, rbf_v or default_speed_net(), rbf_w or default_rate_net(),
-                           **options)
+                           band_mapping=band_mapping, **options)

@@ -65,8 +65,8 @@ class BandMonitor:
     Columns: V, roll, pitch, yaw.
     """
 
-    def __init__(self, bands: StateBands):
-        self.bands = bands
+    def __init__(self, bands: StateBands, k0: int = 0):
+        self.bands, self.k0 = bands, k0         # the bands of steps k0, k0 + 1, ...
         n = bands.lo.shape[1]
         # Two buffers (what the compiled loop takes): (worst, margin) and (violations, worst_step).
         self._f = np.zeros((n, 4, 2))
@@ -79,7 +79,7 @@ class BandMonitor:
 
     def check(self, k: int, obs) -> np.ndarray:
         """Margins (N, 4) of obs against the bands of step k; updates the statistics."""
-        lo, hi = self.bands.lo[k], self.bands.hi[k]
+        lo, hi = self.bands.lo[k - self.k0], self.bands.hi[k - self.k0]
         for j, col in enumerate(BAND_OBS_COLUMNS):
             x = obs[:, col]
             self.margin[:, j] = np.minimum(x - lo[:, j], hi[:, j] - x)
@@ -104,17 +104,26 @@ class BandMonitor:
 
 
 class ArrayRecorder:
-    """Preallocated arrays, one row per step (K rows at most); ``n`` rows are filled.
+    """Preallocated arrays, one row per step (K rows at most).
 
     Arrays: t (K,), obs (K, N, 15), thrust_cmd (K, N) N, surf_cmd (K, N, 3) rad,
     thrust_held, surf_held (the values applied over the step), fired_thrust,
     fired_surf (K, N) bool, signals (K, N, S) (``SIGNAL_NAMES``), domain_margin
     (K, N, 4) (consensus errors to their transform domain), state_margin (K, N, 4)
-    (states to their bands; V in m/s, angles in rad).
+    (states to their bands; V in m/s, angles in rad), band_lo, band_hi (K, N, 4) (the
+    bands of the step, the same units).
+
+    ``n`` steps are recorded in all; row r holds step ``start + r`` and ``rows`` =
+    n - start rows are filled. Without ``on_full`` the recorder holds a whole run
+    (start stays 0). With it, it holds one block of K steps of a longer run: before a
+    step that finds the block full, ``on_full(recorder)`` takes the rows and the
+    block starts again at that step (memory does not grow with the run).
     """
 
-    def __init__(self, n_steps: int, n_uav: int, n_signals: int = N_SIGNALS):
+    def __init__(self, n_steps: int, n_uav: int, n_signals: int = N_SIGNALS, on_full=None):
         self.n = 0
+        self.start = 0
+        self.on_full = on_full
         self.t = np.full(n_steps, np.nan)
         # One float buffer (K, N, W) and one bool buffer (K, N, 2) with the arrays as views
         # (what the compiled loop writes; the layout is _recorder_columns).
@@ -130,34 +139,61 @@ class ArrayRecorder:
         self.signals = f[:, :, cols[5]:cols[6]]
         self.domain_margin = f[:, :, cols[6]:cols[7]]
         self.state_margin = f[:, :, cols[7]:cols[8]]
+        self.band_lo = f[:, :, cols[8]:cols[9]]
+        self.band_hi = f[:, :, cols[9]:cols[10]]
         self.fired_thrust = self._b[:, :, 0]
         self.fired_surf = self._b[:, :, 1]
 
+    def copy_rows(self) -> "ArrayRecorder":
+        """A recorder holding a copy of the filled rows (the same steps), for another
+        thread to read while this one is filled again."""
+        m = self.rows
+        out = ArrayRecorder(m, self._f.shape[1], self.signals.shape[2])
+        out.t[:], out._f[:], out._b[:] = self.t[:m], self._f[:m], self._b[:m]
+        out.start, out.n = self.start, self.n
+        return out
+
+    @property
+    def rows(self) -> int:
+        """Filled rows (steps start..n-1)."""
+        return self.n - self.start
+
+    def row(self, k: int) -> int:
+        """The row of step k, after handing a full block to ``on_full``."""
+        if k - self.start >= self.t.shape[0] and self.on_full is not None:
+            self.on_full(self)
+            self.start = self.n
+        return k - self.start
+
     def record(self, k, t, obs, thrust_cmd, surf_cmd, thrust_held, surf_held,
-               fired_thrust, fired_surf, signals, domain_margin, state_margin):
-        self.t[k] = t
-        self.obs[k] = obs
-        self.thrust_cmd[k] = thrust_cmd
-        self.surf_cmd[k] = surf_cmd
-        self.thrust_held[k] = thrust_held
-        self.surf_held[k] = surf_held
-        self.fired_thrust[k] = fired_thrust
-        self.fired_surf[k] = fired_surf
-        self.signals[k] = signals
-        self.domain_margin[k] = domain_margin
-        self.state_margin[k] = state_margin
+               fired_thrust, fired_surf, signals, domain_margin, state_margin, band_lo, band_hi):
+        r = self.row(k)
+        self.t[r] = t
+        self.obs[r] = obs
+        self.thrust_cmd[r] = thrust_cmd
+        self.surf_cmd[r] = surf_cmd
+        self.thrust_held[r] = thrust_held
+        self.surf_held[r] = surf_held
+        self.fired_thrust[r] = fired_thrust
+        self.fired_surf[r] = fired_surf
+        self.signals[r] = signals
+        self.domain_margin[r] = domain_margin
+        self.state_margin[r] = state_margin
+        self.band_lo[r] = band_lo
+        self.band_hi[r] = band_hi
         self.n = k + 1
 
     def signal(self, name: str) -> np.ndarray:
-        """One logged signal over the filled rows, (n, N)."""
-        return self.signals[:self.n, :, SIGNAL_NAMES.index(name)]
+        """One logged signal over the filled rows, (rows, N)."""
+        return self.signals[:self.rows, :, SIGNAL_NAMES.index(name)]
 
     def events(self, channel: str):
-        """Events of 'thrust' or 'surfaces': (t (E,), uav (E,) 0-based, value (E,) or (E, 3))."""
+        """Events of 'thrust' or 'surfaces' in the filled rows: (t (E,), uav (E,) 0-based,
+        value (E,) or (E, 3))."""
         if channel == "thrust":
-            fired, value = self.fired_thrust[:self.n], self.thrust_held[:self.n]
+            fired, value = self.fired_thrust[:self.rows], self.thrust_held[:self.rows]
         elif channel == "surfaces":
-            fired, value = self.fired_surf[:self.n], self.surf_held[:self.n]
+            fired, value = self.fired_surf[:self.rows], self.surf_held[:self.rows]
         else:
             raise ValueError(f"channel must be 'thrust' or 'surfaces', got {channel!r}")
         k, i = np.nonzero(fired)
@@ -166,10 +202,12 @@ class ArrayRecorder:
 
 def _recorder_columns(n_signals: int) -> tuple:
     """Column starts in ArrayRecorder's float buffer: obs, thrust_cmd, surf_cmd,
-    thrust_held, surf_held, signals, domain_margin, state_margin, and the width."""
+    thrust_held, surf_held, signals, domain_margin, state_margin, band_lo, band_hi, and
+    the width."""
     n_obs = len(OBS_NAMES)
     return (0, n_obs, n_obs + 1, n_obs + 4, n_obs + 5, n_obs + 8, n_obs + 8 + n_signals,
-            n_obs + 12 + n_signals, n_obs + 16 + n_signals)
+            n_obs + 12 + n_signals, n_obs + 16 + n_signals, n_obs + 20 + n_signals,
+            n_obs + 24 + n_signals)
 
 
 class RunResult(NamedTuple):
@@ -226,8 +264,8 @@ def _obs_stop(i, j, obs, k, t):
     return msg, i + 1, OBS_NAMES[j], float(obs[i, j])
 
 
-def _band_stop(i, j, obs, bands, k, t):
-    return (_band_message(i, j, obs, bands, k, t), i + 1, BAND_VARIABLES[j],
+def _band_stop(i, j, obs, bands, b, k, t):
+    return (_band_message(i, j, obs, bands, b, k, t), i + 1, BAND_VARIABLES[j],
             float(obs[i, BAND_OBS_COLUMNS[j]]))
 
 
@@ -250,10 +288,10 @@ def _command_stop(i, j, cmd_t, cmd_d, k, t):
 
 
 def run_closed_loop(plant, controller, thrust_trigger: TriggerSpec, surface_trigger: TriggerSpec,
-                    grid: np.ndarray, x0: np.ndarray, disturbances: Disturbances,
-                    state_bands: StateBands, recorder=None,
+                    grid: np.ndarray, x0: np.ndarray, disturbances: Optional[Disturbances],
+                    state_bands: Optional[StateBands], recorder=None,
                     on_step: Optional[Callable] = None, stop_on_band_exit: bool = True,
-                    thrust0=None, surf0=None) -> RunResult:
+                    thrust0=None, surf0=None, inputs: Optional[Callable] = None) -> RunResult:
     """Fly the team over the time grid (K,) with step plant.dt.
 
     Parameters
@@ -272,6 +310,13 @@ def run_closed_loop(plant, controller, thrust_trigger: TriggerSpec, surface_trig
         d_v, d_w on the grid, held over each step.
     state_bands : StateBands
         The true-state constraints on the grid (for the monitor and the stop).
+    inputs : callable(k0, k1) -> (Disturbances, StateBands, ReferenceSamples), optional
+        Instead of disturbances and state_bands (then None): those of steps k0..k1-1
+        and the references, asked for block by block, so that no array spans the whole
+        grid. A controller with ``load_block`` that holds fewer steps than the run
+        (``block_steps``) is handed each block's state bands and references
+        (:meth:`PTETCController.load_block`; None: its own); blocks are of its size,
+        else of BLOCK_STEPS.
     recorder : object with record(...) like :class:`ArrayRecorder` (default: a new one).
     on_step : callable(k, t, obs, thrust_held, surf_held, fired_thrust, fired_surf), optional.
     stop_on_band_exit : bool
@@ -296,38 +341,74 @@ def run_closed_loop(plant, controller, thrust_trigger: TriggerSpec, surface_trig
     if tuple(controller.thresholds) != tuple(expected):
         raise ValueError(f"controller thresholds {tuple(controller.thresholds)} do not match "
                          f"the triggers {tuple(expected)}")
-    d_v, d_w = disturbances
-    for name, arr in (("d_v", d_v), ("d_w", d_w)):
-        if arr.shape[:2] != (n_steps, n):
-            raise ValueError(f"{name} must be ({n_steps}, {n}, 3), got {arr.shape}")
+    if inputs is None:
+        for name, arr in zip(("d_v", "d_w"), disturbances):
+            if arr.shape[:2] != (n_steps, n):
+                raise ValueError(f"{name} must be ({n_steps}, {n}, 3), got {arr.shape}")
     if recorder is None:
         recorder = ArrayRecorder(n_steps, n)
-    monitor = BandMonitor(state_bands)
+    blocks = _Blocks(n_steps, controller, disturbances, state_bands, inputs)
+    blocks.load(0)
+    monitor = BandMonitor(blocks.bands)
     held_t = np.zeros(n) if thrust0 is None else np.array(thrust0, dtype=float).reshape(n)
     held_d = np.zeros((n, 3)) if surf0 is None else np.array(surf0, dtype=float).reshape(n, 3)
     obs = plant.reset(x0, held_t.copy(), held_d.copy())
     controller.reset()
-    args = (plant, controller, thrust_trigger, surface_trigger, grid, disturbances, state_bands,
+    args = (plant, controller, thrust_trigger, surface_trigger, grid, blocks,
             recorder, on_step, stop_on_band_exit, monitor, held_t, held_d, obs)
     if _compiled_loop_applies(controller, recorder, n_steps, n):
         return _run_compiled(*args)
     return _run_python(*args)
 
 
+#: Steps per block of inputs when the controller does not say (see run_closed_loop).
+BLOCK_STEPS = 2000
+
+
+class _Blocks:
+    """The disturbances and state bands of a run, one block of steps at a time (and the
+    controller handed its block when it holds fewer steps than the run)."""
+
+    def __init__(self, n_steps, controller, disturbances, state_bands, inputs):
+        self.n_steps = n_steps
+        size = getattr(controller, "block_steps", None)
+        # A controller holding the whole run keeps the error bands it was built with.
+        self.controller = controller if size is not None and size < n_steps else None
+        if inputs is None:
+            if self.controller is None:
+                size = n_steps
+
+            def inputs(k0, k1):
+                return (Disturbances(*(a[k0:k1] for a in disturbances)),
+                        StateBands(*(a[k0:k1] for a in state_bands)), None)
+        self.inputs = inputs
+        self.size = max(1, min(n_steps, size or BLOCK_STEPS))
+        self.k0, self.end = 0, 0
+
+    def load(self, k):
+        """Make step k's block current: (its first step, disturbances, state bands)."""
+        self.k0, self.end = k, min(self.n_steps, k + self.size)
+        self.dist, self.bands, refs = self.inputs(self.k0, self.end)
+        if self.controller is not None:
+            self.controller.load_block(self.k0, self.bands, refs)
+        return self.k0, self.dist, self.bands
+
+
 def _compiled_loop_applies(controller, recorder, n_steps, n) -> bool:
     """The compiled per-step core needs the controller's kernel and an ArrayRecorder
-    with room for the run (it writes the recorder's arrays directly)."""
+    with room for the run or a block handler (it writes the recorder's arrays directly)."""
     return (hasattr(controller, "kernel_data") and type(recorder) is ArrayRecorder
-            and recorder.t.shape[0] >= n_steps and recorder.obs.shape[1:] == (n, len(OBS_NAMES))
+            and (recorder.t.shape[0] >= n_steps or recorder.on_full is not None)
+            and recorder.obs.shape[1:] == (n, len(OBS_NAMES))
             and recorder.signals.shape[1:] == np.shape(controller.signals) == (n, N_SIGNALS)
             and np.shape(controller.margins) == (n, 4))
 
 
-def _run_python(plant, controller, thrust_trigger, surface_trigger, grid, disturbances,
-                state_bands, recorder, on_step, stop_on_band_exit, monitor, held_t, held_d, obs):
+def _run_python(plant, controller, thrust_trigger, surface_trigger, grid, blocks,
+                recorder, on_step, stop_on_band_exit, monitor, held_t, held_d, obs):
     """The loop step by step in Python: any controller with compute(), any recorder."""
     n_steps, n = grid.shape[0], held_t.shape[0]
-    d_v, d_w = disturbances
+    (d_v, d_w), state_bands = blocks.dist, blocks.bands
     nan_t, nan_d = np.full(n, np.nan), np.full((n, 3), np.nan)
     no_fire = np.zeros(n, dtype=bool)
 
@@ -336,22 +417,27 @@ def _run_python(plant, controller, thrust_trigger, surface_trigger, grid, distur
 
     for k in range(n_steps):
         t = grid[k]
+        if k == blocks.end:
+            _, (d_v, d_w), state_bands = blocks.load(k)
+            monitor.bands, monitor.k0 = state_bands, k
+        b = k - blocks.k0
+        lo, hi = state_bands.lo[b], state_bands.hi[b]
         # 1. measure
         if not np.all(np.isfinite(obs)):
             i, j = _first_bad(~np.isfinite(obs))
             msg, uav, var, val = _obs_stop(i, j, obs, k, t)
             recorder.record(k, t, obs, nan_t, nan_d, held_t, held_d, no_fire, no_fire,
                             np.full_like(controller.signals, np.nan), np.full((n, 4), np.nan),
-                            np.full((n, 4), np.nan))
+                            np.full((n, 4), np.nan), lo, hi)
             raise _stop(msg, uav, var, t, val, k, result(k + 1, msg))
         # 2. band monitor
         smargin = monitor.check(k, obs).copy()
         if stop_on_band_exit and np.any(smargin <= 0.0):
             i, j = _first_bad(smargin <= 0.0)
-            msg, uav, var, val = _band_stop(i, j, obs, state_bands, k, t)
+            msg, uav, var, val = _band_stop(i, j, obs, state_bands, b, k, t)
             recorder.record(k, t, obs, nan_t, nan_d, held_t, held_d, no_fire, no_fire,
                             np.full_like(controller.signals, np.nan), np.full((n, 4), np.nan),
-                            smargin)
+                            smargin, lo, hi)
             raise _stop(msg, uav, var, t, val, k, result(k + 1, msg))
         # 3. control
         cmd_t, cmd_d = controller.compute(k, t, obs, held_t, held_d)
@@ -360,14 +446,14 @@ def _run_python(plant, controller, thrust_trigger, surface_trigger, grid, distur
             i, j = _first_bad(~(dmargin > 0.0))
             msg, uav, var, val = _domain_stop(i, j, controller.signals, k, t)
             recorder.record(k, t, obs, cmd_t, cmd_d, held_t, held_d, no_fire, no_fire,
-                            controller.signals, dmargin, smargin)
+                            controller.signals, dmargin, smargin, lo, hi)
             raise _stop(msg, uav, var, t, val, k, result(k + 1, msg))
         bad_t, bad_d = ~np.isfinite(cmd_t), ~np.isfinite(cmd_d)
         if np.any(bad_t) or np.any(bad_d):
             i, j = (int(np.argmax(bad_t)), -1) if np.any(bad_t) else _first_bad(bad_d)
             msg, uav, var, val = _command_stop(i, j, cmd_t, cmd_d, k, t)
             recorder.record(k, t, obs, cmd_t, cmd_d, held_t, held_d, no_fire, no_fire,
-                            controller.signals, dmargin, smargin)
+                            controller.signals, dmargin, smargin, lo, hi)
             raise _stop(msg, uav, var, t, val, k, result(k + 1, msg))
         # 4-5. trigger and hold
         f_t = fires(thrust_trigger, cmd_t, held_t, k == 0)
@@ -376,32 +462,43 @@ def _run_python(plant, controller, thrust_trigger, surface_trigger, grid, distur
         hold(f_d, cmd_d, held_d)
         # 6. record
         recorder.record(k, t, obs, cmd_t, cmd_d, held_t, held_d, f_t, f_d,
-                        controller.signals, dmargin, smargin)
+                        controller.signals, dmargin, smargin, lo, hi)
         if on_step is not None:
             on_step(k, t, obs, held_t, held_d, f_t, f_d)
         # 7. plant
-        obs = plant.step(held_t, held_d, d_v[k], d_w[k])
+        obs = plant.step(held_t, held_d, d_v[b], d_w[b])
     return RunResult(n_steps, obs, monitor, recorder, None)
 
 
-def _run_compiled(plant, controller, thrust_trigger, surface_trigger, grid, disturbances,
-                  state_bands, recorder, on_step, stop_on_band_exit, monitor, held_t, held_d, obs):
+def _run_compiled(plant, controller, thrust_trigger, surface_trigger, grid, blocks,
+                  recorder, on_step, stop_on_band_exit, monitor, held_t, held_d, obs):
     """The same loop with steps 1-6 in :func:`step_core`; plant.step stays in Python."""
     n_steps, n = grid.shape[0], held_t.shape[0]
-    d_v, d_w = disturbances
     rec, mon = recorder, monitor
     trig = np.array([thrust_trigger.kind, thrust_trigger.a_rel, thrust_trigger.a_abs,
                      surface_trigger.kind, surface_trigger.a_rel, surface_trigger.a_abs], dtype=float)
     ctrl = controller.kernel_data(grid)
-    bands = np.concatenate([state_bands.lo, state_bands.hi], axis=2)     # (K, N, 8)
-    tail = (grid, trig, bool(stop_on_band_exit), ctrl, bands, mon._f, mon._i, rec.t, rec._f, rec._b)
+    head = (grid, trig, bool(stop_on_band_exit), ctrl)
+    recs = (mon._f, mon._i, rec.t, rec._f, rec._b)
     shape, f64 = (n, len(OBS_NAMES)), np.dtype(np.float64)
+    block = rec.t.shape[0]
+    k0, end = 0, 0
     for k in range(n_steps):
+        if k == end:
+            if k:
+                blocks.load(k)
+            k0, end, (d_v, d_w), state_bands = blocks.k0, blocks.end, blocks.dist, blocks.bands
+            mon.bands, mon.k0 = state_bands, k0
+            bands = np.concatenate([state_bands.lo, state_bands.hi], axis=2)     # (B, N, 8)
+        b = k - k0
         if obs.dtype is not f64 or obs.shape != shape:
             obs = np.asarray(obs, dtype=np.float64)
             if obs.shape != shape:
                 raise ValueError(f"the plant returned an observation of shape {obs.shape}, expected {shape}")
-        code, i, j = step_core(k, obs, held_t, held_d, *tail)
+        r = k - rec.start
+        if r >= block:
+            r = rec.row(k)
+        code, i, j = step_core(k, b, r, obs, held_t, held_d, *head, bands, *recs)
         rec.n = k + 1
         if code:
             t = grid[k]
@@ -409,15 +506,15 @@ def _run_compiled(plant, controller, thrust_trigger, surface_trigger, grid, dist
             if code == STOP_OBS:
                 msg, uav, var, val = _obs_stop(i, j, obs, k, t)
             elif code == STOP_BAND:
-                msg, uav, var, val = _band_stop(i, j, obs, state_bands, k, t)
+                msg, uav, var, val = _band_stop(i, j, obs, state_bands, b, k, t)
             elif code == STOP_DOMAIN:
                 msg, uav, var, val = _domain_stop(i, j, controller.signals, k, t)
             else:
-                msg, uav, var, val = _command_stop(i, j, rec.thrust_cmd[k], rec.surf_cmd[k], k, t)
+                msg, uav, var, val = _command_stop(i, j, rec.thrust_cmd[r], rec.surf_cmd[r], k, t)
             raise _stop(msg, uav, var, t, val, k, RunResult(k + 1, obs, mon, rec, msg))
         if on_step is not None:
-            on_step(k, grid[k], obs, held_t, held_d, rec.fired_thrust[k], rec.fired_surf[k])
-        obs = plant.step(held_t, held_d, d_v[k], d_w[k])
+            on_step(k, grid[k], obs, held_t, held_d, rec.fired_thrust[r], rec.fired_surf[r])
+        obs = plant.step(held_t, held_d, d_v[b], d_w[b])
     mon.steps = n_steps
     return RunResult(n_steps, obs, mon, rec, None)
 
@@ -428,12 +525,13 @@ _BAND_COLS = np.array(BAND_OBS_COLUMNS, dtype=np.int64)
 
 
 @kernel
-def step_core(k, obs, held_t, held_d, grid, trig, stop_on_band_exit, ctrl, bands, mon_f, mon_i,
-              rec_t, rec_f, rec_b):
+def step_core(k, b, r, obs, held_t, held_d, grid, trig, stop_on_band_exit, ctrl, bands, mon_f,
+              mon_i, rec_t, rec_f, rec_b):
     """Steps 1-6 of the loop for grid step k, compiled: measure, band monitor, the law
     (:func:`ptetc_fdm.control.ptetc.kernel_step` on the controller's ``kernel_data()``),
-    trigger, hold, and row k of the recorder, exactly as the Python loop records it.
-    bands (K, N, 8) are the state bands lo | hi; mon_f, mon_i the BandMonitor's buffers,
+    trigger, hold, and row r of the recorder, exactly as the Python loop records it.
+    bands (B, N, 8) are the state bands lo | hi of the current block, whose row b (the
+    controller's row of the block too) is step k; mon_f, mon_i the BandMonitor's buffers,
     rec_t, rec_f, rec_b the ArrayRecorder's. Returns (code, i, j): STEP_OK, or the stop
     and the first UAV i and variable j at fault (j = -1: the thrust command)."""
     t = grid[k]
@@ -441,31 +539,33 @@ def step_core(k, obs, held_t, held_d, grid, trig, stop_on_band_exit, ctrl, bands
     n_obs = obs.shape[1]
     c_tc, c_sc, c_th, c_sh = n_obs, n_obs + 1, n_obs + 4, n_obs + 5
     c_sig = n_obs + 8
-    n_sig = rec_f.shape[2] - 16 - n_obs
-    c_dm, c_sm = c_sig + n_sig, c_sig + n_sig + 4
-    rec_t[k] = t
+    n_sig = rec_f.shape[2] - 24 - n_obs
+    c_dm, c_sm, c_lo = c_sig + n_sig, c_sig + n_sig + 4, c_sig + n_sig + 8
+    rec_t[r] = t
     for i in range(n):
         for j in range(n_obs):
-            rec_f[k, i, j] = obs[i, j]
-        rec_f[k, i, c_th] = held_t[i]
+            rec_f[r, i, j] = obs[i, j]
+        rec_f[r, i, c_th] = held_t[i]
         for j in range(3):
-            rec_f[k, i, c_sh + j] = held_d[i, j]
-        rec_b[k, i, 0] = False
-        rec_b[k, i, 1] = False
+            rec_f[r, i, c_sh + j] = held_d[i, j]
+        rec_b[r, i, 0] = False
+        rec_b[r, i, 1] = False
+        for j in range(8):
+            rec_f[r, i, c_lo + j] = bands[b, i, j]
     # 1. measure
     for i in range(n):
         for j in range(n_obs):
             if not np.isfinite(obs[i, j]):
-                rec_f[k, :, c_tc:c_th] = np.nan      # commands
-                rec_f[k, :, c_sig:] = np.nan         # signals and both margins
+                rec_f[r, :, c_tc:c_th] = np.nan      # commands
+                rec_f[r, :, c_sig:c_lo] = np.nan     # signals and both margins
                 return STOP_OBS, i, j
     # 2. band monitor
     for i in range(n):
         for j in range(4):
             x = obs[i, _BAND_COLS[j]]
-            m = np.minimum(x - bands[k, i, j], bands[k, i, 4 + j] - x)
+            m = np.minimum(x - bands[b, i, j], bands[b, i, 4 + j] - x)
             mon_f[i, j, 1] = m
-            rec_f[k, i, c_sm + j] = m
+            rec_f[r, i, c_sm + j] = m
             if not m > 0.0:
                 mon_i[i, j, 0] += 1
             if m < mon_f[i, j, 0]:
@@ -475,19 +575,19 @@ def step_core(k, obs, held_t, held_d, grid, trig, stop_on_band_exit, ctrl, bands
         for i in range(n):
             for j in range(4):
                 if mon_f[i, j, 1] <= 0.0:
-                    rec_f[k, :, c_tc:c_th] = np.nan
-                    rec_f[k, :, c_sig:c_sm] = np.nan
+                    rec_f[r, :, c_tc:c_th] = np.nan
+                    rec_f[r, :, c_sig:c_sm] = np.nan
                     return STOP_BAND, i, j
     # 3. control
-    thrust, delta, signals, margins = kernel_step(k, obs, held_t, held_d, *ctrl)
+    thrust, delta, signals, margins = kernel_step(b, obs, held_t, held_d, *ctrl)
     for i in range(n):
-        rec_f[k, i, c_tc] = thrust[i]
+        rec_f[r, i, c_tc] = thrust[i]
         for j in range(3):
-            rec_f[k, i, c_sc + j] = delta[i, j]
+            rec_f[r, i, c_sc + j] = delta[i, j]
         for j in range(n_sig):
-            rec_f[k, i, c_sig + j] = signals[i, j]
+            rec_f[r, i, c_sig + j] = signals[i, j]
         for j in range(4):
-            rec_f[k, i, c_dm + j] = margins[i, j]
+            rec_f[r, i, c_dm + j] = margins[i, j]
     for i in range(n):
         for j in range(4):
             if not margins[i, j] > 0.0:
@@ -507,17 +607,18 @@ def step_core(k, obs, held_t, held_d, grid, trig, stop_on_band_exit, ctrl, bands
     hold(f_d, delta, held_d)
     # 6. record
     for i in range(n):
-        rec_f[k, i, c_th] = held_t[i]
+        rec_f[r, i, c_th] = held_t[i]
         for j in range(3):
-            rec_f[k, i, c_sh + j] = held_d[i, j]
-        rec_b[k, i, 0] = f_t[i]
-        rec_b[k, i, 1] = f_d[i]
+            rec_f[r, i, c_sh + j] = held_d[i, j]
+        rec_b[r, i, 0] = f_t[i]
+        rec_b[r, i, 1] = f_d[i]
     return STEP_OK, 0, 0
 
 
-def _band_message(i, j, obs, bands: StateBands, k, t):
+def _band_message(i, j, obs, bands: StateBands, b, k, t):
+    """(bands: the block's, whose row b is step k)"""
     name, unit, scale = _DISPLAY[j]
     x = obs[i, BAND_OBS_COLUMNS[j]] * scale
-    lo, hi = bands.lo[k, i, j] * scale, bands.hi[k, i, j] * scale
+    lo, hi = bands.lo[b, i, j] * scale, bands.hi[b, i, j] * scale
     return (f"UAV {i + 1}: {name} = {x:.6g} {unit} left its band ({lo:.6g}, {hi:.6g}) {unit} "
             f"at t = {t:.3f} s (step {k})")

@@ -14,7 +14,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ptetc_fdm.aircraft.params import AircraftParams, coefficient_file, load_params
-from ptetc_fdm.analysis.summary import write_summary
+from ptetc_fdm.analysis.summary import KEPT_COLUMNS, write_summary
 from ptetc_fdm.control import gains as G
 from ptetc_fdm.control import ptetc as P
 from ptetc_fdm.control.law_types import SIGNAL_NAMES
@@ -23,10 +23,10 @@ from ptetc_fdm.control.triggers import TriggerSpec, make_trigger
 from ptetc_fdm.errors import ConfigError, SimulationStopped
 from ptetc_fdm.plants import OBS_NAMES, make_plant
 from ptetc_fdm.provenance import provenance
-from ptetc_fdm.sim.record import MAX_VALUE_BYTES, StreamingTableCSV, format_events
+from ptetc_fdm.sim.record import MAX_VALUE_BYTES, StreamingTableCSV, format_events, read_back
 from ptetc_fdm.scenario.references import AttitudeReference, SpeedReference, signal
 from ptetc_fdm.scenario.schema import DEG, Scenario
-from ptetc_fdm.sim.loop import ArrayRecorder, run_closed_loop
+from ptetc_fdm.sim.loop import BLOCK_STEPS, ArrayRecorder, run_closed_loop
 
 REF_COLUMNS = ("V_d_mps", "V_d_dot_mps2", "phi_d_rad", "theta_d_rad", "psi_d_rad")
 BAND_COLUMNS = ("V_lo_mps", "V_hi_mps", "phi_lo_rad", "phi_hi_rad",
@@ -68,17 +68,31 @@ EVENT_DESCRIPTIONS = {
 
 
 class Setup(NamedTuple):
+    """Every object of a run. ``inputs(k0, k1)`` gives the disturbances, state bands and
+    references of steps k0..k1-1 (a run asks for them block by block); ``refs``,
+    ``bands`` and ``disturbances`` sample them on the whole grid when asked."""
+
     scenario: Scenario
     params: AircraftParams
     plant_kind: str
     environment: str
     grid: np.ndarray
-    refs: P.ReferenceSamples
-    bands: P.StateBands
-    disturbances: tuple
+    inputs: "RunInputs"
     thrust_trigger: TriggerSpec
     surface_trigger: TriggerSpec
     controller: P.PTETCController
+
+    @property
+    def refs(self) -> P.ReferenceSamples:
+        return sample_references(self.scenario, self.grid)
+
+    @property
+    def bands(self) -> P.StateBands:
+        return self.inputs(0, self.grid.shape[0])[1]
+
+    @property
+    def disturbances(self) -> tuple:
+        return self.inputs(0, self.grid.shape[0])[0]
 
 
 def _config_error(scenario: Scenario, field: str, err: Exception) -> ConfigError:
@@ -109,6 +123,38 @@ def sample_bands(scenario: Scenario, grid: np.ndarray) -> P.StateBands:
             for arr, val in zip(out, (lo, hi, lo_dot, hi_dot)):
                 arr[:, i, j] = val
     return P.StateBands(*out)
+
+
+class RunInputs:
+    """The disturbances (d_v, d_w), state bands and references of a scenario for grid
+    steps k0..k1-1: ``inputs(k0, k1) -> ((d_v, d_w), StateBands, ReferenceSamples)``,
+    sampled when asked (the same values as on the whole grid, row for row)."""
+
+    def __init__(self, scenario: Scenario, grid: np.ndarray):
+        self.scenario, self.grid = scenario, grid
+        self.model = scenario.disturbance_model()
+
+    def __call__(self, k0: int, k1: int):
+        grid = self.grid[k0:k1]
+        return (self.model.sample(grid), sample_bands(self.scenario, grid),
+                sample_references(self.scenario, grid))
+
+
+def _check_blocks(scenario: Scenario, inputs: RunInputs, controller) -> None:
+    """Sample every block of the run once (each state band and, for the prescribed-time
+    law, each error band over the whole run), so that bad values are refused here, not
+    part-way through a run."""
+    n_steps = inputs.grid.shape[0]
+    size = getattr(controller, "block_steps", BLOCK_STEPS)
+    if size >= n_steps:
+        return
+    for k0 in list(range(size, n_steps, size)) + [0]:        # and back to the first block
+        _, bands, refs = inputs(k0, min(n_steps, k0 + size))
+        if hasattr(controller, "load_block"):
+            try:
+                controller.load_block(k0, bands, refs)
+            except ValueError as err:
+                raise _config_error(scenario, "controller", err) from None
 
 
 def gain_schedule(scenario: Scenario) -> G.GainSchedule:
@@ -148,15 +194,16 @@ def build(scenario: Scenario, plant: str | None = None, trigger: str | None = No
         trigger = "periodic"
     params = load_params(coefficient_file(scenario.aircraft), scenario.rate_convention)
     grid = np.arange(scenario.n_steps) * scenario.dt_s
-    refs = sample_references(scenario, grid)
-    bands = sample_bands(scenario, grid)
+    inputs = RunInputs(scenario, grid)
+    _, bands, refs = inputs(0, min(grid.shape[0], BLOCK_STEPS))       # the first block
     top = scenario.graph()
-    dist = scenario.disturbance_model().sample(grid)
     thrust_tr, surf_tr = triggers(scenario, trigger)
-    if spec.law == "baseline":
-        controller = _build_baseline(scenario, params, top, refs, thrust_tr, surf_tr)
+    if spec.law == "baseline":           # (it takes the references of the whole run)
+        controller = _build_baseline(scenario, params, top, sample_references(scenario, grid),
+                                     thrust_tr, surf_tr)
+        _check_blocks(scenario, inputs, controller)
         return Setup(scenario, params, plant or scenario.plant, environment or scenario.environment,
-                     grid, refs, bands, dist, thrust_tr, surf_tr, controller)
+                     grid, inputs, thrust_tr, surf_tr, controller)
     c = spec.constants
     try:
         rbf_v = grid_net(spec.rbf_speed.centres, spec.rbf_speed.widths)
@@ -175,8 +222,9 @@ def build(scenario: Scenario, plant: str | None = None, trigger: str | None = No
         raise
     except ValueError as err:
         raise _config_error(scenario, "controller", err) from None
+    _check_blocks(scenario, inputs, controller)
     return Setup(scenario, params, plant or scenario.plant, environment or scenario.environment,
-                 grid, refs, bands, dist, thrust_tr, surf_tr, controller)
+                 grid, inputs, thrust_tr, surf_tr, controller)
 
 
 def _build_baseline(scenario: Scenario, params, top, refs, thrust_tr, surf_tr):
@@ -206,30 +254,34 @@ def _build_baseline(scenario: Scenario, params, top, refs, thrust_tr, surf_tr):
 
 
 LOG_HEADER = ("t_s", "uav") + OBS_NAMES + REF_COLUMNS + BAND_COLUMNS + HELD_COLUMNS + SIGNAL_NAMES
-#: Steps per block of log.csv written while the run goes on.
+#: Steps per block: what the recorder holds, and what is logged at a time while the run goes on.
 LOG_BLOCK_STEPS = 2000
 
 
-def log_table(setup: Setup, rec: ArrayRecorder, every: int, start: int = 0, stop: int | None = None):
+def log_table(setup: Setup, rec: ArrayRecorder, every: int, start: int | None = None,
+              stop: int | None = None):
     """Header and rows (one per logged step and UAV) of log.csv: every ``every``-th step
     (events.csv keeps every event whatever ``every`` is), of steps start..stop-1 (default:
-    all recorded)."""
+    all the recorder holds, rec.start..rec.n-1)."""
+    start = rec.start if start is None else start
     stop = rec.n if stop is None else stop
-    rows = slice(-(-start // every) * every, stop, every)
-    m, n = len(range(stop)[rows]), setup.scenario.n_uav
+    first = -(-start // every) * every
+    steps = slice(first, stop, every)
+    rows = slice(first - rec.start, stop - rec.start, every)
+    m, n = len(range(stop)[steps]), setup.scenario.n_uav
     out = np.empty((m, n, len(LOG_HEADER)))                 # filled block by block, no temporaries
-    r, b = setup.refs, setup.bands
+    r = sample_references(setup.scenario, setup.grid[steps])
     out[:, :, 0] = rec.t[rows][:, None]
     out[:, :, 1] = np.arange(1, n + 1)
     c = 2 + len(OBS_NAMES)
     out[:, :, 2:c] = rec.obs[rows]
-    out[:, :, c] = r.V_d[rows][:, None]
-    out[:, :, c + 1] = r.V_d_dot[rows][:, None]
-    out[:, :, c + 2:c + 5] = r.att_d[rows][:, None, :]
+    out[:, :, c] = r.V_d[:, None]
+    out[:, :, c + 1] = r.V_d_dot[:, None]
+    out[:, :, c + 2:c + 5] = r.att_d[:, None, :]
     c += 5
     for j in range(4):                                  # lo, hi per variable
-        out[:, :, c + 2 * j] = b.lo[rows, :, j]
-        out[:, :, c + 2 * j + 1] = b.hi[rows, :, j]
+        out[:, :, c + 2 * j] = rec.band_lo[rows, :, j]
+        out[:, :, c + 2 * j + 1] = rec.band_hi[rows, :, j]
     c += 8
     out[:, :, c] = rec.thrust_held[rows]
     out[:, :, c + 1:c + 4] = rec.surf_held[rows]
@@ -238,80 +290,137 @@ def log_table(setup: Setup, rec: ArrayRecorder, every: int, start: int = 0, stop
     return LOG_HEADER, out.reshape(m * n, len(LOG_HEADER))
 
 
-def write_events(path: Path, rec: ArrayRecorder) -> None:
-    """One row per event: time, UAV, channel and the value sent (blank for the other channel).
-
-    Rows in time order, then UAV, thrust before surfaces; values '%.10g' (compiled,
+def events_bytes(rec: ArrayRecorder) -> bytes:
+    """The lines of events.csv (no header) for the rows the recorder holds: one per event,
+    time, UAV, channel and the value sent (blank for the other channel); in time order,
+    then UAV, thrust before surfaces; values '%.10g' (compiled,
     :func:`ptetc_fdm.sim.record.format_events`; Python's own formatting if a value needs it)."""
-    n = rec.n
+    n = rec.rows
     fired_t, fired_s = rec.fired_thrust[:n], rec.fired_surf[:n]
     n_events = int(fired_t.sum()) + int(fired_s.sum())
     buf = np.empty(n_events * 4 * (MAX_VALUE_BYTES + 1) + 64 * n_events + 64, dtype=np.uint8)
     used = format_events(np.ascontiguousarray(rec.t[:n]), np.ascontiguousarray(fired_t),
                          np.ascontiguousarray(fired_s), np.ascontiguousarray(rec.thrust_held[:n]),
                          np.ascontiguousarray(rec.surf_held[:n]), n, buf)
-    if used < 0:
-        return _write_events_python(path, rec)
-    with open(path, "wb") as f:
-        f.write((",".join(EVENT_COLUMNS) + "\n").encode("latin1"))
-        f.write(buf[:used].tobytes())
+    return _events_bytes_python(rec) if used < 0 else buf[:used].tobytes()
 
 
-def _write_events_python(path: Path, rec: ArrayRecorder) -> None:
-    """write_events by Python's own formatting (the reference; used for the values the
+def _events_bytes_python(rec: ArrayRecorder) -> bytes:
+    """events_bytes by Python's own formatting (the reference; used for the values the
     compiled formatter leaves to Python)."""
-    lines = [",".join(EVENT_COLUMNS)]
     t_t, i_t, v_t = rec.events("thrust")
     t_d, i_d, v_d = rec.events("surfaces")
     rows = [(t, 0, i, f"{v:.10g},,,") for t, i, v in zip(t_t, i_t, v_t)]
     rows += [(t, 1, i, "," + ",".join(f"{x:.10g}" for x in v)) for t, i, v in zip(t_d, i_d, v_d)]
     rows.sort(key=lambda r: (r[0], r[2], r[1]))
-    for t, ch, i, vals in rows:
-        lines.append(f"{t:.10g},{i + 1},{('thrust', 'surfaces')[ch]},{vals}")
-    path.write_text("\n".join(lines) + "\n")
+    return "".join(f"{t:.10g},{i + 1},{('thrust', 'surfaces')[ch]},{vals}\n"
+                   for t, ch, i, vals in rows).encode("latin1")
+
+
+EVENTS_HEADER = (",".join(EVENT_COLUMNS) + "\n").encode("latin1")
+
+
+def write_events(path: Path, rec: ArrayRecorder) -> None:
+    """events.csv of the rows a recorder holds (a whole run's recorder: the run's)."""
+    with open(path, "wb") as f:
+        f.write(EVENTS_HEADER + events_bytes(rec))
+
+
+class RunData(NamedTuple):
+    """What a run's files give back, kept in memory while it runs: ``log`` the columns of
+    log.csv the summary and the figures read (:data:`ptetc_fdm.analysis.summary.KEPT_COLUMNS`,
+    in the file's order) and ``events`` (t_s, uav, channel) of events.csv, as DataFrames
+    equal to what pandas reads from the files."""
+
+    log: object
+    events: object
+
+
+class _RunLogs:
+    """log.csv and events.csv of a run, written block by block as the recorder hands its
+    blocks over (log.csv formatted on a background thread), and the RunData kept of them."""
+
+    def __init__(self, setup: Setup, out: Path):
+        self.setup = setup
+        self.keep = [LOG_HEADER.index(c) for c in KEPT_COLUMNS]
+        self.kept_log, self.kept_events = [], []
+        self.log = StreamingTableCSV(out / "log.csv", LOG_HEADER, int_columns=(1,))
+        try:
+            self.events = open(out / "events.csv", "wb")
+            self.events.write(EVENTS_HEADER)
+        except BaseException:
+            self.log.close()
+            raise
+
+    def take(self, rec: ArrayRecorder) -> None:
+        """The rows the recorder holds (copied, the run goes on): on the writer thread, in
+        order, logged, their events written, and what the summary reads kept."""
+        block = rec.copy_rows()
+
+        def rows():
+            table = log_table(self.setup, block, self.setup.scenario.log_every)[1]
+            self.kept_log.append(read_back(table[:, self.keep]))
+            self.events.write(events_bytes(block))
+            fired = np.stack([block.fired_thrust, block.fired_surf], axis=2)
+            k, i, ch = np.nonzero(fired)            # the order of events.csv
+            self.kept_events.append((read_back(block.t[k]), i + 1, ch))
+            return table
+        self.log.write(rows)
+
+    def close(self) -> RunData:
+        """Finish both files; the RunData of the whole run."""
+        import pandas as pd
+
+        try:
+            self.log.close()
+        finally:
+            self.events.close()
+        cols = list(KEPT_COLUMNS)
+        log = np.concatenate(self.kept_log) if self.kept_log else np.empty((0, len(cols)))
+        frame = pd.DataFrame(log, columns=cols)
+        frame["uav"] = frame["uav"].astype(np.int64)
+        t, uav, ch = (np.concatenate(parts) for parts in zip(*self.kept_events)) if self.kept_events \
+            else (np.empty(0), np.empty(0, np.int64), np.empty(0, np.int64))
+        events = pd.DataFrame({"t_s": t, "uav": uav.astype(np.int64),
+                               "channel": np.array(("thrust", "surfaces"), dtype=object)[ch]})
+        return RunData(frame, events)
 
 
 def fly_into(setup: Setup, plant, rec: ArrayRecorder, on_step=None):
-    """The closed loop of ``setup`` on ``plant``, recorded into ``rec`` (no files);
-    ``on_step(k, ...)`` as for run_closed_loop. Raises SimulationStopped."""
+    """The closed loop of ``setup`` on ``plant``, recorded into ``rec`` (no files; the
+    inputs sampled block by block, ``setup.inputs``); ``on_step(k, ...)`` as for
+    run_closed_loop. Raises SimulationStopped."""
     scen = setup.scenario
     return run_closed_loop(plant, setup.controller, setup.thrust_trigger, setup.surface_trigger,
-                           setup.grid, scen.initial_states(), setup.disturbances, setup.bands,
-                           recorder=rec, on_step=on_step, stop_on_band_exit=scen.stop_on_band_exit)
+                           setup.grid, scen.initial_states(), None, None, recorder=rec,
+                           on_step=on_step, stop_on_band_exit=scen.stop_on_band_exit,
+                           inputs=setup.inputs)
 
 
 def fly(setup: Setup, plant, out: Path, on_step=None):
-    """The closed loop on ``plant`` with its logs: log.csv is written while the run goes
-    on (a block every LOG_BLOCK_STEPS steps, on a background thread), the rest of it and
-    events.csv when the run ends, however it ends. Returns (recorder, the
-    SimulationStopped or None); ``on_step(k)`` is called after every step k."""
+    """The closed loop on ``plant`` with its logs, written while the run goes on: the
+    recorder holds LOG_BLOCK_STEPS steps; each full block (and the last, however the run
+    ends) is appended to log.csv (formatted on a background thread) and events.csv.
+    Returns (recorder, the SimulationStopped or None); the recorder holds the last block,
+    ``recorder.n`` is the steps done and ``recorder.kept`` the run's :class:`RunData`.
+    ``on_step(k)`` is called after every step k."""
     scen = setup.scenario
     out = Path(out)
-    rec = ArrayRecorder(setup.grid.shape[0], scen.n_uav)
-    done = 0
-
-    def block(start, stop):
-        return lambda: log_table(setup, rec, scen.log_every, start, stop)[1]
-
-    def step_done(k, *_):
-        nonlocal done
-        if k + 1 - done >= LOG_BLOCK_STEPS:
-            log.write(block(done, k + 1))
-            done = k + 1
-        if on_step is not None:
-            on_step(k)
-
+    logs = _RunLogs(setup, out)
+    rec = ArrayRecorder(min(LOG_BLOCK_STEPS, setup.grid.shape[0]), scen.n_uav, on_full=logs.take)
+    step_done = None if on_step is None else (lambda k, *_: on_step(k))
     stop = None
-    with StreamingTableCSV(out / "log.csv", LOG_HEADER, int_columns=(1,)) as log:
+    try:
+        fly_into(setup, plant, rec, step_done)
+    except SimulationStopped as exc:
+        stop = exc
+    except KeyboardInterrupt:
+        stop = SimulationStopped(f"interrupted at t = {setup.grid[rec.n - 1]:.3f} s" if rec.n else "interrupted")
+    finally:
         try:
-            fly_into(setup, plant, rec, step_done)
-        except SimulationStopped as exc:
-            stop = exc
-        except KeyboardInterrupt:
-            stop = SimulationStopped(f"interrupted at t = {rec.t[rec.n - 1]:.3f} s" if rec.n else "interrupted")
+            logs.take(rec)
         finally:
-            log.write(block(done, rec.n))
-            write_events(out / "events.csv", rec)
+            rec.kept = logs.close()
     return rec, stop
 
 
@@ -325,7 +434,7 @@ def run(setup: Setup, out: Path, progress: bool = False) -> dict:
     bar, on_step = _progress(setup.grid.shape[0]) if progress else (None, None)
     stop = None
     try:
-        _, stop = fly(setup, plant, out, on_step)
+        rec, stop = fly(setup, plant, out, on_step)
     except BaseException as exc:        # meta.json says what ended the run
         stop = exc
         raise
@@ -334,9 +443,9 @@ def run(setup: Setup, out: Path, progress: bool = False) -> dict:
         if bar is not None:
             bar.close()
         (out / "meta.json").write_text(json.dumps(_meta(setup, stop), indent=2) + "\n")
-    summary = write_summary(out)
+    summary = write_summary(out, rec.kept)          # from memory: log.csv is not read back
     from ptetc_fdm.analysis.plots import plot_run_dir
-    plot_run_dir(out)
+    plot_run_dir(out, data=rec.kept)
     if stop is not None:
         raise stop
     return summary

@@ -245,7 +245,7 @@ def test_resume_reruns_damaged_and_incomplete_directories(tmp_path, monkeypatch)
     the sound directory kept. The report over damaged directories: one note each."""
     from ptetc_fdm.analysis import plots
 
-    monkeypatch.setattr(plots, "plot_run_dir", lambda run, out=None: [])    # each run's own figures
+    monkeypatch.setattr(plots, "plot_run_dir", lambda run, out=None, data=None: [])    # each run's own figures
     scen = short_scenario(tmp_path, "paper.yaml", 0.2)
     out = tmp_path / "cmp"
     C.run_all(scen, out, jobs=1, plants=("analytic",), progress=False)
