@@ -19,7 +19,7 @@ $(STAMP): pyproject.toml constraints.txt
 	touch $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/ptetc run scenarios/paper.yaml --plant jsbsim --out runs/paper
+	$(BIN)/ptetc run scenarios/paper.yaml --plant jsbsim --out runs/paper --force
 	$(BIN)/ptetc crosscheck scenarios/crosscheck.yaml --out runs/crosscheck
 
 test: $(STAMP)

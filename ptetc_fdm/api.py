@@ -147,7 +147,7 @@ def _fly(setup: runner.Setup, progress: bool) -> Result:
 
 def run(scenario: Scenario | runner.Setup, out: str | Path, plant: str | None = None,
         trigger: str | None = None, environment: str | None = None, controller: str | None = None,
-        format: str = "csv", progress: bool = False) -> dict:
+        format: str = "csv", progress: bool = False, force: bool = False) -> dict:
     """Fly a closed-loop scenario into a run directory, as ``ptetc run`` does.
 
     Parameters
@@ -163,6 +163,9 @@ def run(scenario: Scenario | runner.Setup, out: str | Path, plant: str | None = 
         pyarrow) when it ends, from memory.
     progress : bool
         A progress bar on a terminal.
+    force : bool
+        Replace the run directory at ``out`` (CSV: :func:`ptetc_fdm.sim.runner.run`,
+        docs/runs.md; a used ``out`` is refused otherwise).
 
     Returns
     -------
@@ -178,7 +181,7 @@ def run(scenario: Scenario | runner.Setup, out: str | Path, plant: str | None = 
         raise ConfigError(out, "format", f"unknown format {format!r}; expected {', '.join(FORMATS)}")
     setup = _setup(scenario, plant=plant, trigger=trigger, environment=environment, controller=controller)
     if format == "csv":
-        return runner.run(setup, Path(out), progress=progress)
+        return runner.run(setup, Path(out), progress=progress, force=force)
     require_pyarrow(Path(out) / "log.parquet")
     result = _fly(setup, progress)
     result.save(out, format=format)
@@ -188,7 +191,8 @@ def run(scenario: Scenario | runner.Setup, out: str | Path, plant: str | None = 
 
 
 def default_run_dir(setup: runner.Setup) -> Path:
-    """runs/<scenario>-<plant>-<trigger>[-baseline]: where ``ptetc run`` writes by default.
+    """runs/<scenario>-<plant>-<trigger>[-baseline]: where ``ptetc run`` writes by default
+    (the scenario name made one safe path component: :func:`ptetc_fdm.sim.runner.default_out`).
 
     Parameters
     ----------
@@ -200,9 +204,7 @@ def default_run_dir(setup: runner.Setup) -> Path:
     Path
         Relative to the working directory.
     """
-    law = setup.scenario.controller.law
-    return Path("runs") / (f"{setup.scenario.name}-{setup.plant_kind}-{setup.thrust_trigger.name}"
-                           + ("-baseline" if law == "baseline" else ""))
+    return runner.default_out(setup)
 
 
 class Result:

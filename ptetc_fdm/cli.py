@@ -63,6 +63,7 @@ def _crosscheck(args) -> int:
 def _run(args) -> int:
     from ptetc_fdm import api
     from ptetc_fdm.analysis.summary import format_summary
+    from ptetc_fdm.errors import RunInterrupted
     from ptetc_fdm.sim import resources
 
     scen = _scenario(args)
@@ -70,10 +71,19 @@ def _run(args) -> int:
     setup = api.build(scen, plant=args.plant, trigger=args.trigger,
                       environment=args.environment, controller=args.controller)
     out = Path(args.out) if args.out else api.default_run_dir(setup)
+    written = f"wrote {out}/log.{args.format}, events.{args.format}, meta.json, summary.json, figures/"
     try:
-        summary = api.run(setup, out, format=args.format, progress=not args.quiet)
-    finally:
-        print(f"wrote {out}/log.{args.format}, events.{args.format}, meta.json, summary.json, figures/")
+        summary = api.run(setup, out, format=args.format, progress=not args.quiet, force=args.force)
+    except RunInterrupted as exc:
+        print(f"ptetc: {exc}; logs kept in {out}", file=sys.stderr)
+        return 128 + exc.signum
+    except SimulationStopped:
+        print(written)
+        raise
+    except OSError as exc:      # writing failed part-way (refusals before flying are ConfigErrors)
+        print(f"ptetc: error: {exc.filename or out}: {exc.strerror or exc}", file=sys.stderr)
+        return 1
+    print(written)
     print(format_summary(summary))
     return 0
 
@@ -234,6 +244,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", help="output directory (default runs/<name>-<plant>-<trigger>)")
     p.add_argument("--controller", choices=("ptetc", "baseline"),
                    help="the law (default: the scenario's controller.law)")
+    p.add_argument("--force", action="store_true",
+                   help="replace the run directory at --out (never a directory that is not one)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--max-log-size", metavar="SIZE",
                    help="refuse a run whose log.csv would be larger (bytes, or with k, M, G, T; "

@@ -28,3 +28,11 @@ class ConfigError(Exception):
 
 class SimulationStopped(Exception):
     """A run stopped part-way (band exit, non-finite value); its logs are kept (exit status 1)."""
+
+
+class RunInterrupted(SimulationStopped):
+    """A run ended by SIGINT or SIGTERM after writing its directory (exit status 128 + signum)."""
+
+    def __init__(self, signum: int, message: str):
+        super().__init__(message)
+        self.signum = signum

@@ -427,6 +427,13 @@ def write_table_csv(path: Path, header, table: np.ndarray, int_columns=()) -> No
             f.write(chunk)
 
 
+def open_for_writing(path: Path, mode: str = "wb"):
+    """open(path, mode) for writing ('wb' or 'w'), never through a symlink (O_NOFOLLOW:
+    a symlink at ``path`` raises OSError ELOOP)."""
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_NOFOLLOW | os.O_CLOEXEC, 0o644)
+    return os.fdopen(fd, mode)
+
+
 class StreamingTableCSV:
     """:func:`write_table_csv` for a table that is still being filled: blocks of rows,
     handed over in order by :meth:`write`, are formatted and written on one background
@@ -439,7 +446,7 @@ class StreamingTableCSV:
 
     def __init__(self, path: Path, header, int_columns=()):
         Path(path).parent.mkdir(parents=True, exist_ok=True)
-        self._file = open(path, "wb")
+        self._file = open_for_writing(path)
         self._file.write((",".join(header) + "\n").encode("latin1"))
         self._int_columns = tuple(int_columns)
         self._pool = ThreadPoolExecutor(max_workers=1)

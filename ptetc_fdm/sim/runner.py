@@ -8,6 +8,8 @@
 from __future__ import annotations
 
 import json
+import os
+import re
 from pathlib import Path
 from typing import NamedTuple
 
@@ -20,13 +22,15 @@ from ptetc_fdm.control import ptetc as P
 from ptetc_fdm.control.law_types import SIGNAL_NAMES
 from ptetc_fdm.control.rbf import grid_net
 from ptetc_fdm.control.triggers import TriggerSpec, make_trigger
-from ptetc_fdm.errors import ConfigError, SimulationStopped
+from ptetc_fdm.errors import ConfigError, RunInterrupted, SimulationStopped
 from ptetc_fdm.plants import OBS_NAMES, make_plant
 from ptetc_fdm.provenance import provenance
-from ptetc_fdm.sim.record import MAX_VALUE_BYTES, StreamingTableCSV, format_events, read_back
+from ptetc_fdm.sim.record import MAX_VALUE_BYTES, StreamingTableCSV, format_events, open_for_writing, read_back
 from ptetc_fdm.scenario.references import AttitudeReference, SpeedReference, signal
 from ptetc_fdm.scenario.schema import DEG, Scenario
 from ptetc_fdm.sim.loop import BLOCK_STEPS, ArrayRecorder, run_closed_loop
+from ptetc_fdm.sim.rundir import RunDirectory
+from ptetc_fdm.sim.signals import StopSignals
 
 REF_COLUMNS = ("V_d_mps", "V_d_dot_mps2", "phi_d_rad", "theta_d_rad", "psi_d_rad")
 BAND_COLUMNS = ("V_lo_mps", "V_hi_mps", "phi_lo_rad", "phi_hi_rad",
@@ -322,7 +326,7 @@ EVENTS_HEADER = (",".join(EVENT_COLUMNS) + "\n").encode("latin1")
 
 def write_events(path: Path, rec: ArrayRecorder) -> None:
     """events.csv of the rows a recorder holds (a whole run's recorder: the run's)."""
-    with open(path, "wb") as f:
+    with open_for_writing(path) as f:
         f.write(EVENTS_HEADER + events_bytes(rec))
 
 
@@ -346,7 +350,7 @@ class _RunLogs:
         self.kept_log, self.kept_events = [], []
         self.log = StreamingTableCSV(out / "log.csv", LOG_HEADER, int_columns=(1,))
         try:
-            self.events = open(out / "events.csv", "wb")
+            self.events = open_for_writing(out / "events.csv")
             self.events.write(EVENTS_HEADER)
         except BaseException:
             self.log.close()
@@ -424,35 +428,110 @@ def fly(setup: Setup, plant, out: Path, on_step=None):
     return rec, stop
 
 
-def run(setup: Setup, out: Path, progress: bool = False) -> dict:
-    """Fly the closed loop and write the run directory; re-raises a stop after writing."""
+def default_out(setup: Setup, root: Path = Path("runs")) -> Path:
+    """runs/<name>-<plant>-<trigger>[-baseline], the scenario name made safe for a path
+    (one component: letters, digits, '.', '_', '-'; no leading dot)."""
+    name = re.sub(r"[^A-Za-z0-9._-]+", "_", setup.scenario.name).lstrip(".")[:100] or "run"
+    law = setup.scenario.controller.law
+    return Path(root) / (f"{name}-{setup.plant_kind}-{setup.thrust_trigger.name}"
+                         + ("-baseline" if law == "baseline" else ""))
+
+
+def run(setup: Setup, out: Path, progress: bool = False, force: bool = False) -> dict:
+    """Fly the closed loop and write the run directory ``out`` (docs/runs.md).
+
+    The files go into a fresh sibling ``.<name>.partial-<pid>``, renamed to ``out`` when
+    the run ends, however it ends; meta.json says how (``status``, ``stop_reason``).
+    SIGINT and SIGTERM end the run between two steps and keep its logs.
+
+    Raises
+    ------
+    ConfigError
+        Before anything is written: ``out`` is in use (not empty: ``force`` replaces a
+        run directory, never anything else), locked by another run, or not writable.
+    SimulationStopped
+        After writing: the run stopped part-way (RunInterrupted for a signal).
+    OSError
+        Writing failed part-way (filename: the path under ``out``); what was written is kept.
+    """
     scen = setup.scenario
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    plant = make_plant(setup.plant_kind, setup.params, scen.n_uav, scen.dt_s,
-                       setup.environment, scen.aircraft)
-    bar, on_step = _progress(setup.grid.shape[0]) if progress else (None, None)
-    stop = None
-    try:
-        rec, stop = fly(setup, plant, out, on_step)
-    except BaseException as exc:        # meta.json says what ended the run
-        stop = exc
-        raise
-    finally:
-        plant.close()
-        if bar is not None:
-            bar.close()
-        (out / "meta.json").write_text(json.dumps(_meta(setup, stop), indent=2) + "\n")
-    summary = write_summary(out, rec.kept)          # from memory: log.csv is not read back
-    from ptetc_fdm.analysis.plots import plot_run_dir
-    plot_run_dir(out, data=rec.kept)
+    signals = StopSignals()
+    with signals, RunDirectory(out, force) as rd:
+        plant = make_plant(setup.plant_kind, setup.params, scen.n_uav, scen.dt_s,
+                           setup.environment, scen.aircraft)
+        bar, tick = _progress(setup.grid.shape[0]) if progress else (None, None)
+
+        def on_step(k):
+            signals.check()
+            if tick is not None:
+                tick(k)
+
+        try:
+            rd.start()
+            rec, stop = fly(setup, plant, rd.path, on_step)
+            if signals.raised:
+                t = f" at t = {setup.grid[rec.n - 1]:.3f} s" if rec.n else ""
+                stop = RunInterrupted(signals.signum, f"interrupted by {signals.name}{t}")
+        except BaseException as exc:
+            if rd.path is not None:
+                _write_meta(rd.path, _meta(setup, exc), quiet=True)
+            if isinstance(exc, OSError):
+                raise _named(exc, rd) from None
+            raise
+        finally:
+            plant.close()
+            if bar is not None:
+                bar.close()
+        try:
+            _write_meta(rd.path, _meta(setup, stop))
+            summary = write_summary(rd.path, rec.kept)      # from memory: log.csv is not read back
+            from ptetc_fdm.analysis.plots import plot_run_dir
+            plot_run_dir(rd.path, data=rec.kept)
+        except OSError as exc:      # the logs are complete, the rest is not: meta.json says so
+            _write_meta(rd.path, _meta(setup, exc), quiet=True)
+            raise _named(exc, rd) from None
+    if stop is None and signals.signum is not None:
+        stop = RunInterrupted(signals.signum, f"{signals.name} received as the run ended "
+                                               "(the run directory is complete)")
     if stop is not None:
         raise stop
     return summary
 
 
+def _named(exc: OSError, rd: RunDirectory) -> OSError:
+    """The OSError naming its path under the final directory."""
+    return OSError(exc.errno, exc.strerror or str(exc), str(rd.shown_path(exc.filename)))
+
+
+def _write_meta(run_path: Path, meta: dict, quiet: bool = False) -> None:
+    """meta.json, not through a symlink; a failed write leaves no meta.json (the directory
+    then reads as incomplete). ``quiet``: a failure is not raised (another error is)."""
+    path = run_path / "meta.json"
+    try:
+        with open_for_writing(path, "w") as f:
+            f.write(json.dumps(meta, indent=2) + "\n")
+    except OSError:
+        path.unlink(missing_ok=True)
+        if not quiet:
+            raise
+
+
+def _status(stop) -> tuple[str, str | None]:
+    """(status, stop_reason) of meta.json for how the run ended."""
+    if stop is None:
+        return "completed", None
+    if isinstance(stop, (RunInterrupted, KeyboardInterrupt)):
+        return "interrupted", str(stop) or "interrupted"
+    if isinstance(stop, SimulationStopped):
+        return "stopped", str(stop)
+    return "failed", f"{type(stop).__name__}: {stop}"
+
+
 def _meta(setup: Setup, stop) -> dict:
+    """meta.json: the run's settings and how it ended (``status``: completed, stopped
+    (band exit, non-finite value), interrupted (SIGINT, SIGTERM) or failed (an error))."""
     scen = setup.scenario
+    status, reason = _status(stop)
     return {
         "scenario": scen.name,
         "source": scen.source,
@@ -463,8 +542,9 @@ def _meta(setup: Setup, stop) -> dict:
         "dt_s": scen.dt_s,
         "duration_s": scen.duration_s,
         "log_every": scen.log_every,
-        "completed": stop is None,
-        "stop_reason": None if stop is None else str(stop),
+        "completed": status == "completed",
+        "status": status,
+        "stop_reason": reason,
         "prescribed_time_s": scen.controller.constants.Tc_s,
         "settle_bands": {"m/s": scen.analysis.settle_speed_mps, "deg": scen.analysis.settle_angle_deg},
         "neighbour_loop_gain": setup.controller.loop_gain,

@@ -89,7 +89,7 @@ def run_one(scenario, spec: RunSpec, out: str, environment: str | None = None) -
         scen = sc.load(scenario) if isinstance(scenario, (str, Path)) else scenario
         setup = runner.build(scen, plant=spec.plant, trigger=spec.trigger,
                              environment=environment, law=spec.law)
-        runner.run(setup, Path(out), progress=False)
+        runner.run(setup, Path(out), progress=False, force=True)
     except SimulationStopped as exc:
         res["status"], res["message"] = "stopped", str(exc)
     except Exception as exc:  # noqa: BLE001 - recorded in the report, the others go on

@@ -1,7 +1,14 @@
 """`ptetc run` end to end: a short closed loop, its files, and the failure path."""
 
+import errno
 import json
+import os
+import signal
+import subprocess
+import sys
+import time
 
+import numpy as np
 import pandas as pd
 import pytest
 import yaml
@@ -11,6 +18,8 @@ from ptetc_fdm.scenario import schema as scenario
 from ptetc_fdm.cli import main
 from ptetc_fdm.provenance import provenance
 from ptetc_fdm.errors import ConfigError
+from ptetc_fdm.sim import record
+from ptetc_fdm.sim.rundir import partial_name
 
 PAPER = yaml.safe_load(open("scenarios/paper.yaml"))
 
@@ -130,3 +139,175 @@ def test_bad_closed_loop_fields(tmp_path, change, field):
     with pytest.raises(ConfigError) as info:
         runner.build(scenario.load(path))
     assert info.value.field.startswith(field)
+
+
+# ---------------------------------------------------------------- faults: signals, disk, kill -9
+INCOMPLETE = "incomplete run (no meta.json): killed or still running?"      # analysis.files.read_meta
+
+
+def signal_at_step(monkeypatch, sig, k):
+    """The plant sends ``sig`` to this process in its step k (as a signal from outside would
+    arrive: at any point of the step)."""
+    real_make_plant = runner.make_plant
+
+    def make(*args, **kw):
+        plant = real_make_plant(*args, **kw)
+        step, count = plant.step, [0]
+
+        def step_and_signal(*a):
+            count[0] += 1
+            if count[0] == k + 1:
+                os.kill(os.getpid(), sig)
+            return step(*a)
+        plant.step = step_and_signal
+        return plant
+    monkeypatch.setattr(runner, "make_plant", make)
+
+
+def assert_complete_run(out, status):
+    """Every file of a run directory there and parseable, no line cut, meta.json saying
+    how it ended, and `ptetc analyze --check` agreeing with summary.json."""
+    assert [p.name for p in out.parent.iterdir() if p.name.startswith(f".{out.name}.")] == []
+    lines = (out / "log.csv").read_text().splitlines()
+    assert len({line.count(",") for line in lines}) == 1
+    pd.read_csv(out / "events.csv")
+    meta = json.loads((out / "meta.json").read_text())
+    assert meta["status"] == status and meta["completed"] == (status == "completed")
+    assert main(["analyze", str(out), "--check"]) == 0
+    return meta, pd.read_csv(out / "log.csv")
+
+
+@pytest.mark.parametrize("plant,sig", [("analytic", signal.SIGINT), ("analytic", signal.SIGTERM),
+                                       ("jsbsim", signal.SIGINT), ("jsbsim", signal.SIGTERM)])
+def test_a_signal_at_a_random_step_leaves_a_complete_run(tmp_path, capsys, monkeypatch, plant, sig):
+    k = int(np.random.default_rng(sig * 7 + len(plant)).integers(100, 900))
+    signal_at_step(monkeypatch, sig, k)
+    before = signal.getsignal(sig)
+    scen = variant(tmp_path, duration_s=1.0, plant=plant)
+    out = tmp_path / "run"
+    assert main(["run", str(scen), "--out", str(out), "--quiet"]) == 128 + sig
+    assert signal.getsignal(sig) is before
+    out_text, err = capsys.readouterr()
+    name = signal.Signals(sig).name
+    assert err.strip().splitlines() == [f"ptetc: interrupted by {name} at t = {(k + 1) * 0.001:.3f} s; "
+                                        f"logs kept in {out}"]
+    meta, log = assert_complete_run(out, "interrupted")
+    assert meta["stop_reason"] == f"interrupted by {name} at t = {(k + 1) * 0.001:.3f} s"
+    assert len(log) == (k + 2) * 3 and log["t_s"].max() == pytest.approx((k + 1) * 0.001)
+
+
+def ptetc_process(*args):
+    return subprocess.Popen([sys.executable, "-m", "ptetc_fdm", *map(str, args)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def wait_for_log(parent, name, proc):
+    """Until the run writing ``name`` in ``parent`` has flown a step (its partial log.csv
+    holds a row)."""
+    part = parent / partial_name(name, proc.pid)
+    while not ((part / "log.csv").is_file() and (part / "log.csv").stat().st_size > 2000):
+        assert proc.poll() is None, proc.communicate()
+        time.sleep(0.02)
+    return part
+
+
+def test_sigterm_from_outside_and_kill_9(tmp_path, capsys):
+    """SIGTERM sent to `ptetc run` (JSBSim) at a random moment of its flight: exit 143, one line,
+    a complete directory. kill -9: the partial directory stays, `analyze` calls it
+    incomplete, --out is absent, and the next run into --out is not blocked."""
+    scen = variant(tmp_path, duration_s=30.0, plant="jsbsim")     # seconds of flight left to signal
+    rng = np.random.default_rng(9)
+    term = ptetc_process("run", scen, "--out", tmp_path / "term", "--quiet")
+    killed = ptetc_process("run", scen, "--out", tmp_path / "killed", "--quiet")
+    wait_for_log(tmp_path, "term", term)
+    part = wait_for_log(tmp_path, "killed", killed)
+    time.sleep(rng.uniform(0.0, 0.3))
+    term.send_signal(signal.SIGTERM)
+    killed.kill()
+    out, err = term.communicate()
+    killed.communicate()
+    assert term.returncode == 143 and err.startswith("ptetc: interrupted by SIGTERM at t = ")
+    assert len(err.strip().splitlines()) == 1 and "wrote" not in out
+    assert_complete_run(tmp_path / "term", "interrupted")
+
+    assert not (tmp_path / "killed").exists() and not (part / "meta.json").exists()
+    capsys.readouterr()
+    assert main(["analyze", str(part)]) == 2
+    assert main(["analyze", str(part / "log.csv")]) == 2
+    assert main(["analyze", str(tmp_path / "killed")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"ptetc: error: {part}: {INCOMPLETE}"] * 2 + \
+        [f"ptetc: error: {tmp_path / 'killed'}: no such run directory"]
+    short = variant(tmp_path, "short.yaml", duration_s=0.1, plant="analytic")
+    assert main(["run", str(short), "--out", str(tmp_path / "killed"), "--quiet", "--force"]) == 0
+    assert not part.exists()
+    assert_complete_run(tmp_path / "killed", "completed")
+
+
+class FullDisk:
+    """record.open_for_writing whose files take ``budget`` bytes in all, then fail with
+    ENOSPC (part of the write that overflows goes through, as on a real disk)."""
+
+    def __init__(self, budget):
+        self.left, self.real_open = budget, record.open_for_writing
+
+    def __call__(self, path, mode="wb"):
+        f = self.real_open(path, mode)
+        disk = self
+
+        class Writer:
+            def write(self, data):
+                n = min(len(data), max(disk.left, 0))
+                f.write(data[:n])
+                disk.left -= len(data)
+                if disk.left < 0:
+                    raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+                return len(data)
+
+            def __getattr__(self, name):
+                return getattr(f, name)
+
+            def __enter__(self):
+                return self
+
+            def __exit__(self, *exc):
+                f.close()
+        return Writer()
+
+
+def test_disk_full_mid_run_is_one_line_exit_1_and_keeps_the_logs(tmp_path, capsys, monkeypatch):
+    """log.csv, events.csv and meta.json share a disk that fills during the run: one line
+    naming the directory and the reason, exit 1, no 'wrote'; what fitted is kept, and with
+    no room for meta.json there is none, so analyze calls the directory incomplete."""
+    disk = FullDisk(1_000_000)
+    monkeypatch.setattr(record, "open_for_writing", disk)
+    monkeypatch.setattr(runner, "open_for_writing", disk)
+    scen = variant(tmp_path, duration_s=3.0, plant="analytic")
+    out = tmp_path / "run"
+    assert main(["run", str(scen), "--out", str(out), "--quiet"]) == 1
+    stdout, err = capsys.readouterr()
+    assert err.strip().splitlines() == [f"ptetc: error: {out}: No space left on device"]
+    assert "wrote" not in stdout
+    assert 0 < (out / "log.csv").stat().st_size <= 1_000_000
+    assert sorted(p.name for p in out.iterdir()) == ["events.csv", "log.csv"]
+    assert main(["analyze", str(out)]) == 2
+    assert capsys.readouterr().err == f"ptetc: error: {out}: {INCOMPLETE}\n"
+    monkeypatch.setattr(runner, "open_for_writing", disk.real_open)   # log.csv's disk only full
+    disk.left = 1_000_000
+    assert main(["run", str(scen), "--out", str(tmp_path / "run2"), "--quiet"]) == 1
+    meta = json.loads((tmp_path / "run2" / "meta.json").read_text())
+    assert meta["status"] == "failed" and "No space left on device" in meta["stop_reason"]
+
+
+def test_disk_full_after_the_logs_says_so_in_meta_json(tmp_path, capsys, monkeypatch):
+    def full(run):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(run / "summary.json"))
+    monkeypatch.setattr(runner, "write_summary", full)
+    out = tmp_path / "run"
+    scen = variant(tmp_path, duration_s=0.2, plant="analytic")
+    assert main(["run", str(scen), "--out", str(out), "--quiet"]) == 1
+    stdout, err = capsys.readouterr()
+    assert err.strip().splitlines() == [f"ptetc: error: {out / 'summary.json'}: No space left on device"]
+    assert "wrote" not in stdout
+    assert json.loads((out / "meta.json").read_text())["status"] == "failed"
+    assert len(pd.read_csv(out / "log.csv")) == 200 * 3

@@ -133,10 +133,10 @@ def test_stopped_and_failed_runs_are_recorded_and_the_others_go_on(tmp_path, mon
     scen = short_scenario(tmp_path, "funnel.yaml", 0.4, stop_on_band_exit="true")
     real_run = runner.run
 
-    def flaky(setup, out, progress=False):
+    def flaky(setup, out, progress=False, **kw):
         if Path(out).name == "analytic-ptetc-fixed":
             raise RuntimeError("disk full (test)")
-        return real_run(setup, out, progress)
+        return real_run(setup, out, progress, **kw)
 
     monkeypatch.setattr(runner, "run", flaky)
     stale = tmp_path / "cmp" / "analytic-ptetc-fixed"       # left by an earlier comparison
