@@ -189,7 +189,8 @@ def test_a_signal_at_a_random_step_leaves_a_complete_run(tmp_path, capsys, monke
     assert signal.getsignal(sig) is before
     out_text, err = capsys.readouterr()
     name = signal.Signals(sig).name
-    assert err.strip().splitlines() == [f"ptetc: interrupted by {name} at t = {(k + 1) * 0.001:.3f} s; "
+    err = [line for line in err.splitlines() if not line.startswith("ptetc: compiling kernels")]
+    assert err == [f"ptetc: interrupted by {name} at t = {(k + 1) * 0.001:.3f} s; "
                                         f"logs kept in {out}"]
     meta, log = assert_complete_run(out, "interrupted")
     assert meta["stop_reason"] == f"interrupted by {name} at t = {(k + 1) * 0.001:.3f} s"
@@ -300,7 +301,7 @@ def test_disk_full_mid_run_is_one_line_exit_1_and_keeps_the_logs(tmp_path, capsy
 
 
 def test_disk_full_after_the_logs_says_so_in_meta_json(tmp_path, capsys, monkeypatch):
-    def full(run):
+    def full(run, *kept):
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(run / "summary.json"))
     monkeypatch.setattr(runner, "write_summary", full)
     out = tmp_path / "run"
