@@ -210,8 +210,23 @@ def _add_set(p) -> None:
                         "uavs.1.V_mps) and a YAML value; repeatable")
 
 
+class UsageError(Exception):
+    """A bad command line: ``str()`` is the one line printed after 'ptetc: error: '."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with its errors as one line and a --help hint (no usage dump)."""
+
+    def error(self, message):
+        command = self.prog.split(" ", 1)[1] + ": " if " " in self.prog else ""
+        raise UsageError(f"{command}{message} (see {self.prog} --help)")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="ptetc", description=__doc__)
+    from ptetc_fdm import __version__
+
+    parser = _Parser(prog="ptetc", description=__doc__)
+    parser.add_argument("--version", action="version", version=f"ptetc {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("crosscheck", help="open-loop inputs through both plants, compared")
@@ -285,20 +300,36 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("scenarios", help="list the scenario files shipped with the package")
     p.set_defaults(func=_scenarios)
+    parser.commands = sub.choices       # name -> subparser, for errors found after parsing
     return parser
+
+
+def _parse(argv: list[str] | None) -> argparse.Namespace:
+    """Parsed arguments; an unknown option is named with its subcommand (UsageError)."""
+    parser = build_parser()
+    args, extra = parser.parse_known_args(argv)
+    if extra:
+        what = "unknown option" if extra[0].startswith("-") else "unexpected argument"
+        parser.commands[args.command].error(f"{what} {extra[0]}")
+    return args
 
 
 def main(argv: list[str] | None = None) -> int:
     from ptetc_fdm.aircraft.params import searching
     from ptetc_fdm.jit import announce_compilation
 
-    args = build_parser().parse_args(argv)
+    try:
+        args = _parse(argv)
+    except UsageError as exc:
+        print(f"ptetc: error: {exc}", file=sys.stderr)
+        return 2
     announce_compilation()
     try:
         with searching(getattr(args, "aircraft_dir", [])):
             return args.func(args)
     except ConfigError as exc:
-        print(f"ptetc: error: {exc}", file=sys.stderr)
+        for err in exc.errors:
+            print(f"ptetc: error: {err}", file=sys.stderr)
         return 2
     except SimulationStopped as exc:
         print(f"ptetc: run stopped: {exc}", file=sys.stderr)

@@ -1,8 +1,16 @@
-"""The project's error types: each renders as one line for the command line."""
+"""The project's error types: each renders as one line per problem for the command line."""
 
 from __future__ import annotations
 
 from pathlib import Path
+
+#: At most this many problems of one input are reported (the rest are counted).
+MAX_ERRORS = 20
+
+
+def _one_line(text) -> str:
+    """Whitespace (newlines included) collapsed, so every problem stays one line."""
+    return " ".join(str(text).split())
 
 
 class ConfigError(Exception):
@@ -20,10 +28,45 @@ class ConfigError(Exception):
 
     def __init__(self, path: Path | str, field: str, reason: str):
         self.path = str(path)
-        self.field = field
-        self.reason = reason
-        where = f"{self.path}: {field}" if field else self.path
-        super().__init__(f"{where}: {reason}")
+        self.field = _one_line(field)
+        self.reason = _one_line(reason)
+        where = f"{_one_line(self.path)}: {self.field}" if self.field else _one_line(self.path)
+        super().__init__(f"{where}: {self.reason}")
+
+    @property
+    def errors(self) -> tuple["ConfigError", ...]:
+        """Every problem found (here: this one)."""
+        return (self,)
+
+
+class ConfigErrors(ConfigError):
+    """Several problems of one input; ``str()`` has one line per problem, and ``path``,
+    ``field`` and ``reason`` are the first one's."""
+
+    def __init__(self, errors):
+        found = [e for err in errors for e in err.errors]
+        if not found:
+            raise ValueError("ConfigErrors needs at least one error")
+        shown = found[:MAX_ERRORS]
+        if len(found) > MAX_ERRORS:
+            shown.append(ConfigError(found[0].path, "", f"{len(found) - MAX_ERRORS} more problems not shown"))
+        first = found[0]
+        super().__init__(first.path, first.field, first.reason)
+        self._errors = tuple(shown)
+        self.args = ("\n".join(str(e) for e in shown),)
+
+    @property
+    def errors(self) -> tuple[ConfigError, ...]:
+        return self._errors
+
+
+def raise_all(errors) -> None:
+    """Raise the collected ConfigErrors (one: as itself; several: as ConfigErrors); nothing if none."""
+    errors = list(errors)
+    if len(errors) == 1 and len(errors[0].errors) == 1:
+        raise errors[0]
+    if errors:
+        raise ConfigErrors(errors)
 
 
 class SimulationStopped(Exception):
