@@ -44,6 +44,8 @@ def _crosscheck(args) -> int:
     from ptetc_fdm.studies.crosscheck import crosscheck, failure_line, format_table
 
     scen = _scenario(args)
+    if scen.open_loop is None:
+        raise ConfigError(scen.source, "open_loop", "ptetc crosscheck needs the open-loop inputs both plants fly")
     out = Path(args.out) if args.out else Path("runs") / f"{scen.name}-crosscheck"
     if args.attribute:
         from ptetc_fdm.studies.crosscheck import attribute, format_attribution
@@ -187,9 +189,21 @@ def _compare(args) -> int:
 
 
 def _validate(args) -> int:
+    """Every check `run` (controller) and `crosscheck` (open_loop) make, without flying."""
+    from ptetc_fdm.aircraft.params import coefficient_file, load_params
     from ptetc_fdm.scenario import schema as sc
+    from ptetc_fdm.sim import runner
+
     scen = sc.load(args.scenario)
-    print(f"{args.scenario}: OK ({scen.n_uav} UAVs, {scen.n_steps} steps of {scen.dt_s} s)")
+    if scen.controller is None and scen.open_loop is None:
+        raise ConfigError(scen.source, "controller", "neither a controller (for ptetc run) nor open_loop "
+                                                     "(for ptetc crosscheck) is given")
+    if scen.controller is not None:
+        runner.build(scen)
+    else:
+        load_params(coefficient_file(scen.aircraft), scen.rate_convention)
+    uses = " and ".join(c for c, s in (("run", scen.controller), ("crosscheck", scen.open_loop)) if s)
+    print(f"{args.scenario}: OK for {uses} ({scen.n_uav} UAVs, {scen.n_steps} steps of {scen.dt_s} s)")
     return 0
 
 

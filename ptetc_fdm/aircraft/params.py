@@ -17,10 +17,11 @@ import re
 from pathlib import Path
 from typing import Iterator, NamedTuple, Sequence
 
-import yaml
+import numpy as np
 
 from ptetc_fdm.data import PROJECT_ROOT, shipped_dirs
-from ptetc_fdm.errors import ConfigError
+from ptetc_fdm.errors import ConfigError, raise_all
+from ptetc_fdm.yamlfile import bad_numbers, read_mapping
 
 #: The source tree's aircraft folder (where jsbsim_xml writes the committed model).
 AIRCRAFT_DIR = PROJECT_ROOT / "aircraft"
@@ -155,39 +156,66 @@ def coefficient_file(name: str = DEFAULT_AIRCRAFT) -> Path:
 
 
 def load_table(path: Path) -> dict:
-    """Read and check a coefficient file; raises ConfigError naming the field."""
+    """Read and check a coefficient file: structure, units, every value a finite number
+    (:func:`ptetc_fdm.yamlfile.bad_numbers`) and physically possible (:func:`physical_problems`).
+
+    Raises
+    ------
+    ConfigError
+        Naming the field; ConfigErrors when there are several problems.
+    """
     path = Path(path)
-    if not path.is_file():
-        raise ConfigError(path, "", "aircraft coefficient file not found")
-    try:
-        raw = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise ConfigError(path, "", f"YAML syntax error: {_one_line(exc)}") from None
-    if not isinstance(raw, dict):
-        raise ConfigError(path, "", "expected a mapping at the top level")
+    raw = read_mapping(path, "aircraft coefficient file")
     conv = raw.get("rate_convention", "per_rad_s")
     if conv not in RATE_CONVENTIONS:
         raise ConfigError(path, "rate_convention", f"must be one of {RATE_CONVENTIONS}, got {conv!r}")
+    problems = []
+    values = {}
     for section, keys in _SECTIONS.items():
         block = raw.get(section)
         if not isinstance(block, dict):
-            raise ConfigError(path, section, "missing or not a mapping")
-        unknown = set(block) - set(keys)
-        if unknown:
-            raise ConfigError(path, f"{section}.{sorted(unknown)[0]}", "unknown coefficient")
+            problems.append(ConfigError(path, section, "missing or not a mapping"))
+            continue
+        for key in sorted(set(block) - set(keys), key=str):
+            problems.append(ConfigError(path, f"{section}.{key}", "unknown coefficient"))
         for key in keys:
             field = f"{section}.{key}"
             entry = block.get(key)
             if not isinstance(entry, dict) or "value" not in entry:
-                raise ConfigError(path, field, "missing (expected {value, unit, source})")
+                problems.append(ConfigError(path, field, "missing (expected {value, unit, source})"))
+                continue
             value = entry["value"]
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise ConfigError(path, f"{field}.value", f"must be a number, got {value!r}")
+            bad = bad_numbers(value)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or bad:
+                reason = bad[0][1] if bad else f"must be a number, got {value!r}"
+                problems.append(ConfigError(path, f"{field}.value", reason))
+            else:
+                values[key] = float(value)
             unit = entry.get("unit")
             expected = _expected_unit(key, conv)
             if unit != expected:
-                raise ConfigError(path, f"{field}.unit", f"must be {expected!r}, got {unit!r}")
+                problems.append(ConfigError(path, f"{field}.unit", f"must be {expected!r}, got {unit!r}"))
+    if not problems:
+        problems = [ConfigError(path, field, reason) for field, reason in physical_problems(values)]
+    raise_all(problems)
     return raw
+
+
+def physical_problems(v: dict) -> list[tuple[str, str]]:
+    """(field, reason) for each value no aircraft can have: mass, density, gravity and
+    geometry not positive, or an inertia matrix [[Jx, 0, -Jxz], [0, Jy, 0], [-Jxz, 0, Jz]]
+    that is not positive definite."""
+    out = []
+    for section, key in (("mass", "m"), ("environment", "rho"), ("environment", "g"),
+                         ("geometry", "S"), ("geometry", "b"), ("geometry", "cbar")):
+        if not v[key] > 0.0:
+            out.append((f"{section}.{key}.value", f"must be > 0, got {v[key]:g}"))
+    j = np.array([[v["Jx"], 0.0, -v["Jxz"]], [0.0, v["Jy"], 0.0], [-v["Jxz"], 0.0, v["Jz"]]])
+    smallest = float(np.linalg.eigvalsh(j)[0])
+    if not smallest > 0.0:
+        out.append(("mass", f"the inertia matrix (Jx, Jy, Jz, Jxz) is not positive definite "
+                            f"(smallest eigenvalue {smallest:g} kg*m^2)"))
+    return out
 
 
 def _expected_unit(key: str, conv: str) -> str:
@@ -208,7 +236,3 @@ def load_params(path: Path | None = None, rate_convention: str | None = None) ->
     if conv not in RATE_CONVENTIONS:
         raise ConfigError(path, "rate_convention", f"must be one of {RATE_CONVENTIONS}, got {conv!r}")
     return AircraftParams(**values, nondim_rates=1.0 if conv == "nondimensional" else 0.0)
-
-
-def _one_line(exc: Exception) -> str:
-    return " ".join(str(exc).split())

@@ -69,9 +69,14 @@ def error_bands(state_bands: StateBands, refs: ReferenceSamples, graph: Graph, g
     bad = np.argwhere((eb.m1 <= 0.0) | (eb.m2 <= 0.0))
     if bad.size:
         k, i, j = bad[0]
-        raise ValueError(
-            f"error band of UAV {i + 1} {BAND_VARIABLES[j]} is empty at grid step {k0 + k} with the "
-            f"'{mapping}' mapping: reduce beta2/beta4 or widen the neighbours' bands")
+        where = f"error band of UAV {i + 1} {BAND_VARIABLES[j]} is empty at grid step {k0 + k} with the " \
+                f"'{mapping}' mapping"
+        if b[i] > 0.0:
+            raise ValueError(f"{where}: reduce beta2/beta4 or widen its band relative to its neighbours'")
+        # m_i = beta_nb sum_j a_ij (L_i - L_j) without a leader link: no weight can help.
+        raise ValueError(f"{where}: UAV {i + 1} has no leader link, so its band must be wider than its "
+                         "neighbours' whatever beta2/beta4; add it to topology.leader, or use "
+                         "controller.band_mapping: agent")
     return eb
 
 def check_graph(graph: Graph, gains: Gains) -> None:

@@ -410,9 +410,14 @@ class PTETCController:
             neighbour_loop_gain(self.graph.adjacency, self.graph.leader, seg.beta1, seg.beta2,
                                 self.thresholds.a1) for seg in schedule.segments)
         if check_loop_gain and neighbour != "none" and self.loop_gain >= 1.0:
+            followers = np.flatnonzero(self.graph.leader <= 0.0)
+            # A UAV without a leader link has beta2/beta_v = 1/d_i: beta2 cannot lower its row.
+            fix = (f"UAV {', '.join(str(i + 1) for i in followers)} without a leader link: give them "
+                   "one (topology.leader), " if followers.size else "reduce beta2, ")
             raise ValueError(
                 f"neighbour loop gain {self.loop_gain:.3f} >= 1: the speed law would amplify "
-                "its neighbours' thrust steps (reduce beta2, a1, or use neighbour: none)")
+                f"its neighbours' thrust steps ({fix}use neighbour: none, or a trigger "
+                "with a1 = 0: periodic or fixed)")
         # The same parameters packed for the compiled per-step call (kernel_step).
         n, k_grid = self.n_uav, error_bands.m1.shape[0]
         c, th, o = constants, self.thresholds, self.options

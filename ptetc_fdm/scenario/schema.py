@@ -6,22 +6,35 @@ Angles are written in degrees in the file and held in radians here.
 
 from __future__ import annotations
 
+import difflib
 import math
+import typing
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 import numpy as np
-import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import (BaseModel, ConfigDict, Field, Strict, ValidationError, field_validator,
+                      model_validator)
 
 from ptetc_fdm.aircraft.params import find_aircraft
-from ptetc_fdm.errors import ConfigError
+from ptetc_fdm.errors import ConfigError, raise_all
+from ptetc_fdm.yamlfile import bad_numbers, read_mapping
 
 DEG = math.pi / 180.0
+#: A run of more steps is refused (duration_s / dt_s; beyond it step counts overflow memory
+#: long before time).
+MAX_STEPS = 1_000_000_000
+
+# Numbers are numbers: a boolean or a quoted string is refused, not converted.
+Real = Annotated[float, Strict()]
+Count = Annotated[int, Strict()]
+Flag = Annotated[bool, Strict()]
+#: A gain: one number for all UAVs, one per UAV, or per UAV and axis.
+GainValue = Real | list[Real] | list[list[Real]]
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, strict=False)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=False, allow_inf_nan=False)
 
 
 def _check_spec(builder, spec, *args):
@@ -33,14 +46,24 @@ def _check_spec(builder, spec, *args):
     return spec
 
 
-class StateBands(_Strict):
-    """Constraint bands of one UAV's states: {abs: f} or {lower: f, upper: f}, each f a
-    number or an expression in t (speed in m/s, angles in degrees)."""
+_BAND_HELP = ("{abs: f} for -f(t) < x < f(t), or {lower: f_l, upper: f_u}; each f a number, an "
+              "expression in t (s) or a lag {initial, segments}")
 
-    speed_mps: dict = {"lower": 0.0, "upper": 100.0}
-    roll_deg: dict = {"abs": 90.0}
-    pitch_deg: dict = {"abs": 90.0}
-    yaw_deg: dict = {"abs": 180.0}
+
+class StateBands(_Strict):
+    """Constraint bands of one UAV's true states (the run stops when a state leaves its band,
+    unless stop_on_band_exit is false). Each band: {abs: f} for -f(t) < x < f(t), or
+    {lower: f_l, upper: f_u}; each f a number, an expression in t or a lag (see reference)."""
+
+    speed_mps: dict = Field(default={"lower": 0.0, "upper": 100.0},
+                            description="airspeed band, m/s. " + _BAND_HELP,
+                            examples=[{"lower": 0.0, "upper": 100.0}])
+    roll_deg: dict = Field(default={"abs": 90.0}, description="roll band, deg. " + _BAND_HELP,
+                           examples=[{"abs": 5.0}])
+    pitch_deg: dict = Field(default={"abs": 90.0}, description="pitch band, deg. " + _BAND_HELP,
+                            examples=[{"abs": "5 + sin(0.1*t)"}])
+    yaw_deg: dict = Field(default={"abs": 180.0}, description="yaw band, deg. " + _BAND_HELP,
+                          examples=[{"abs": "5*exp(-t) + 5"}])
 
     @field_validator("speed_mps", "roll_deg", "pitch_deg", "yaw_deg")
     @classmethod
@@ -60,19 +83,19 @@ class StateBands(_Strict):
 class InitialState(_Strict):
     """One UAV: initial state (Table 2; position NED: x north, y east; altitude up) and bands."""
 
-    x_m: float = 0.0
-    y_m: float = 0.0
-    altitude_m: float = 100.0
-    V_mps: float = Field(gt=0.0, description="airspeed; must be > 0")
-    alpha_deg: float = 0.0
-    beta_deg: float = 0.0
-    phi_deg: float = 0.0
-    theta_deg: float = 0.0
-    psi_deg: float = 0.0
-    p_degps: float = 0.0
-    q_degps: float = 0.0
-    r_degps: float = 0.0
-    bands: StateBands = StateBands()
+    x_m: Real = Field(default=0.0, description="north position, m")
+    y_m: Real = Field(default=0.0, description="east position, m")
+    altitude_m: Real = Field(default=100.0, description="altitude above the origin, m")
+    V_mps: Real = Field(gt=0.0, description="airspeed, m/s (> 0)", examples=[20.0])
+    alpha_deg: Real = Field(default=0.0, description="angle of attack, deg")
+    beta_deg: Real = Field(default=0.0, description="sideslip angle, deg")
+    phi_deg: Real = Field(default=0.0, description="roll angle, deg")
+    theta_deg: Real = Field(default=0.0, description="pitch angle, deg")
+    psi_deg: Real = Field(default=0.0, description="yaw (heading) angle, deg")
+    p_degps: Real = Field(default=0.0, description="body roll rate, deg/s")
+    q_degps: Real = Field(default=0.0, description="body pitch rate, deg/s")
+    r_degps: Real = Field(default=0.0, description="body yaw rate, deg/s")
+    bands: StateBands = Field(default=StateBands(), description="constraint bands of this UAV's states")
 
     def state(self) -> np.ndarray:
         """The 12-state vector of ptetc_fdm.aircraft.model (SI, rad)."""
@@ -88,51 +111,56 @@ class InitialState(_Strict):
 
 
 class Step(_Strict):
-    t_s: float = Field(ge=0.0)
-    amplitude: float
+    """A step of ``amplitude`` from t_s on."""
+
+    t_s: Real = Field(ge=0.0, description="time of the step, s")
+    amplitude: Real = Field(description="size of the step, in the channel's unit (N or deg)")
 
 
 class Doublet(_Strict):
-    t_s: float = Field(ge=0.0)
-    width_s: float = Field(gt=0.0, description="duration of each half")
-    amplitude: float
+    """+amplitude for width_s from t_s, then -amplitude for width_s, then 0."""
+
+    t_s: Real = Field(ge=0.0, description="start, s")
+    width_s: Real = Field(gt=0.0, description="duration of each half, s")
+    amplitude: Real = Field(description="size, in the channel's unit (N or deg)")
 
 
 class InputChannel(_Strict):
     """A constant plus steps and doublets, in the channel's unit (N or deg)."""
 
-    trim: float = 0.0
-    steps: tuple[Step, ...] = ()
-    doublets: tuple[Doublet, ...] = ()
+    trim: Real = Field(default=0.0, description="constant part, in the channel's unit (N or deg)")
+    steps: tuple[Step, ...] = Field(default=(), description="steps added to the trim")
+    doublets: tuple[Doublet, ...] = Field(default=(), description="doublets added to the trim")
 
 
 class OpenLoop(_Strict):
-    """Open-loop input profile, the same for every UAV.
+    """Open-loop input profile of `ptetc crosscheck`, the same for every UAV."""
 
-    ``ramp_s`` is the rise time of every step edge (a raised-cosine ramp);
-    0 gives ideal steps.
-    """
-
-    ramp_s: float = Field(default=0.0, ge=0.0)
-    thrust_N: InputChannel = InputChannel()
-    aileron_deg: InputChannel = InputChannel()
-    elevator_deg: InputChannel = InputChannel()
-    rudder_deg: InputChannel = InputChannel()
+    ramp_s: Real = Field(default=0.0, ge=0.0,
+                         description="rise time of every step edge (raised cosine), s; 0: ideal steps")
+    thrust_N: InputChannel = Field(default=InputChannel(), description="thrust, N")
+    aileron_deg: InputChannel = Field(default=InputChannel(), description="aileron deflection, deg")
+    elevator_deg: InputChannel = Field(default=InputChannel(), description="elevator deflection, deg")
+    rudder_deg: InputChannel = Field(default=InputChannel(), description="rudder deflection, deg")
 
 
 class CrossCheck(_Strict):
-    """Tolerances of the cross-check: NESC delta% per state, default for all."""
+    """Tolerances of the cross-check (NESC delta% per state)."""
 
-    tolerance_pct: float = Field(default=0.1, gt=0.0)
-    per_state_pct: dict[str, float] = {}
+    tolerance_pct: Real = Field(default=0.1, gt=0.0, description="largest delta% of every state, %")
+    per_state_pct: dict[str, Real] = Field(default={}, description="per-state tolerances (state name: %), "
+                                           "overriding tolerance_pct", examples=[{"psi_rad": 0.5}])
 
 
 class Reference(_Strict):
-    """The leader's commands: speed (m/s) and attitude (deg), each a number, an
-    expression in t or a first-order lag {initial, segments: [[t_s, target, tau_s], ...]}."""
+    """The leader's commands. Each is a number, an expression in t (s) such as
+    "40 - 20*exp(-t)", or a first-order lag {initial: x0, segments: [[t_start_s, target, tau_s], ...]}."""
 
-    speed_mps: Any = 20.0
-    attitude_deg: dict[Literal["roll", "pitch", "yaw"], Any] = {}
+    speed_mps: Any = Field(default=20.0, description="commanded airspeed V_d(t), m/s",
+                           examples=[{"initial": 20.0, "segments": [[0.0, 40.0, 1.0]]}])
+    attitude_deg: dict[Literal["roll", "pitch", "yaw"], Any] = Field(
+        default={}, description="commanded attitude (roll, pitch, yaw), deg; an axis not given is 0",
+        examples=[{"roll": 0.0, "pitch": 0.0, "yaw": "2*sin(0.5*t)"}])
 
     @field_validator("speed_mps")
     @classmethod
@@ -148,131 +176,215 @@ class Reference(_Strict):
 
 
 class Disturbance(_Strict):
-    """d_v (m/s^2) and d_w (rad/s^2) of eq. (1), body axes: three components for all
-    UAVs, {uav: [3]} by UAV number, or one row per UAV (see environment.py)."""
+    """The disturbances of eq. (1), body axes. Each: three components [x, y, z] (numbers or
+    expressions in t) for every UAV, {uav: [3]} by UAV number (others zero), or one entry per
+    UAV (three components or null)."""
 
-    d_v_mps2: Any = None
-    d_w_radps2: Any = None
+    d_v_mps2: Any = Field(default=None, description="acceleration disturbance d_v, m/s^2; null: none",
+                          examples=[["0.25*sin(t)", "0.4*cos(2*t)", "0.3*cos(t)"]])
+    d_w_radps2: Any = Field(default=None, description="angular acceleration disturbance d_w, rad/s^2; "
+                            "null: none", examples=[{2: ["0.3*cos(2*t)", "0.5*sin(2*t)", "0.25*sin(t)"]}])
 
 
 class TriggerChannel(_Strict):
-    a_rel: float = Field(default=0.5, gt=0.0, lt=1.0, description="relative threshold")
-    a_abs: float = Field(default=1.0, gt=0.0, description="absolute threshold (N; deg for surfaces)")
+    """Thresholds of one channel's rule: relative sends when |command - held| >= a_rel |held| + a_abs,
+    fixed when >= a_abs (the paper's eqs. 30-31, 57-58)."""
+
+    a_rel: Real = Field(default=0.5, gt=0.0, lt=1.0, description="relative threshold (paper: a1, a3), 1")
+    a_abs: Real = Field(default=1.0, gt=0.0, description="absolute threshold (paper: a2, a4), N for thrust, "
+                        "deg for the surfaces")
 
 
 class Triggers(_Strict):
     """Which rule decides when commands are sent (the same for both channels), and its thresholds."""
 
-    kind: Literal["periodic", "fixed", "relative"] = "relative"
-    thrust_N: TriggerChannel = TriggerChannel(a_rel=0.6, a_abs=1.0)
-    surfaces_deg: TriggerChannel = TriggerChannel(a_rel=0.5, a_abs=1.0)
+    kind: Literal["periodic", "fixed", "relative"] = Field(
+        default="relative", description="periodic: every step; fixed: the paper's static rule (a_abs); "
+        "relative: the paper's rule (a_rel, a_abs)")
+    thrust_N: TriggerChannel = Field(default=TriggerChannel(a_rel=0.6, a_abs=1.0),
+                                     description="thrust thresholds (paper: a1 = 0.6, a2 = 1 N)")
+    surfaces_deg: TriggerChannel = Field(default=TriggerChannel(a_rel=0.5, a_abs=1.0),
+                                         description="surface thresholds (paper: a3 = 0.5, a4 = 1 deg)")
 
 
 class LawConstantsSpec(_Strict):
-    """Team-wide constants of the law: 0 < mu < 1, Tc and Tf in s, varsigma, iota > 0."""
+    """Team-wide constants of the law (defaults: the paper's, Tf_s the project's, docs/controller.md)."""
 
-    mu: float = Field(gt=0.0, lt=1.0)
-    Tc_s: float = Field(gt=0.0)
-    Tf_s: float = Field(gt=0.0)
-    varsigma: float = Field(gt=0.0)
-    iota: float = Field(gt=0.0)
+    mu: Real = Field(default=0.13, gt=0.0, lt=1.0, description="exponent of the prescribed-time feedback, 1 "
+                     "(paper: 0.13)")
+    Tc_s: Real = Field(default=3.0, gt=0.0, description="prescribed convergence time Tc, s (paper: 3)")
+    Tf_s: Real = Field(default=0.3, gt=0.0, description="command filter time Tf, s (paper: 1; 0.3 keeps the "
+                       "relative surface trigger from oscillating, docs/controller.md 7a)")
+    varsigma: Real = Field(default=0.1, gt=0.0, description="width of the compensation term tanh(Phi/varsigma), "
+                           "1 (paper: 0.1)")
+    iota: Real = Field(default=0.1, gt=0.0, description="regulariser of the paper's surface law (60), 1 "
+                       "(not given; used by surface_law: paper only)")
+
+
+class GainsSpec(_Strict):
+    """Gains of the law (names as in the paper, Section 4). Each is one number for all UAVs or a
+    list of one number per UAV; k21 k22 k31 k32 gamma_w chi_w1 are diagonal matrices: a number
+    (k I), [a, b, c] (the same diagonal for all UAVs) or one [k] or [a, b, c] per UAV.
+    Defaults: the paper's gains of UAV 1 for every UAV; beta1..beta4 the project's choice
+    (docs/controller.md 6)."""
+
+    beta1: GainValue = Field(default=1.0, description="leader weight of the speed consensus error (23), 1 "
+                             "(not given)")
+    beta2: GainValue = Field(default=0.05, description="neighbour weight of the speed consensus error (23), 1 "
+                             "(not given; keeps the neighbour loop gain < 1)")
+    beta3: GainValue = Field(default=1.0, description="leader weight of the attitude consensus error (28), 1 "
+                             "(not given)")
+    beta4: GainValue = Field(default=0.05, description="neighbour weight of the attitude consensus error (28), 1 "
+                             "(not given)")
+    k11: GainValue = Field(default=20.0, description="speed law gain (34), 1 (paper: 20)")
+    k12: GainValue = Field(default=20.0, description="speed law gain (34), 1 (paper: 20)")
+    gamma_v: GainValue = Field(default=10.0, description="adaptation gain of lambda_hat_v (35) (paper: 10)")
+    chi_v: GainValue = Field(default=0.15, description="leakage of lambda_hat_v (35), 1/s (paper: 0.15)")
+    k21: GainValue = Field(default=5.0, description="attitude law gain (65), diagonal (paper: 5 I, 10 I, 5 I)")
+    k22: GainValue = Field(default=5.0, description="attitude law gain (65), diagonal (paper: 5 I, 15 I, 5 I)")
+    k31: GainValue = Field(default=[20.0, 25.0, 25.0], description="rate law gain (61), diagonal "
+                           "(paper: diag(20, 25, 25), 5 I, 55 I)")
+    k32: GainValue = Field(default=[20.0, 25.0, 25.0], description="rate law gain (61), diagonal "
+                           "(paper: diag(20, 25, 25), 5 I, 55 I)")
+    gamma_w: GainValue = Field(default=0.25, description="adaptation gain of lambda_hat_w (62), diagonal "
+                               "(paper: 0.25)")
+    chi_w1: GainValue = Field(default=[1.0, 0.01, 0.01], description="leakage of lambda_hat_w (62), diagonal, "
+                              "1/s (paper: diag(1, 0.01, 0.01), 0.01 I, diag(1, 1, 0.01))")
+    eta_w: GainValue = Field(default=0.001, description="adaptation gain of g_hat (63) (paper: 0.001)")
+    chi_w2: GainValue = Field(default=0.5, description="leakage of g_hat (63) (paper: 0.5)")
+    chi_w3: GainValue = Field(default=0.5, description="leakage of g_hat (63), power term (paper: 0.5)")
+
+
+GainName = Literal["beta1", "beta2", "beta3", "beta4", "k11", "k12", "gamma_v", "chi_v", "k21", "k22",
+                   "k31", "k32", "gamma_w", "chi_w1", "eta_w", "chi_w2", "chi_w3"]
 
 
 class GainSwitch(_Strict):
-    """From t > t_s on, gain ``gain`` of UAV ``uav`` (1-based) takes ``value``."""
+    """From t > t_s on, gain ``gain`` of UAV ``uav`` takes ``value``."""
 
-    t_s: float = Field(ge=0.0)
-    uav: int = Field(ge=1)
-    gain: str
-    value: float | list[float]
+    t_s: Real = Field(ge=0.0, description="switch time, s")
+    uav: Count = Field(ge=1, description="UAV number (1-based)")
+    gain: GainName = Field(description="the gain that switches (beta1..beta4 may not)")
+    value: Real | list[Real] = Field(description="its new value for that UAV: a number, or [a, b, c] "
+                                     "for a diagonal gain")
 
 
 class RBFSpec(_Strict):
     """Gaussian RBF network: centres on the grid of the per-input axes, one width per input."""
 
-    centres: list[list[float]]
-    widths: list[float]
+    centres: list[list[Real]] = Field(description="centres along each input axis (the grid is their product)")
+    widths: list[Real] = Field(description="one width per input, in the input's unit")
+
+
+_RBF_SPEED = RBFSpec(centres=[[20.0, 40.0, 60.0, 80.0], [-0.2, 0.0, 0.2], [-0.1, 0.0, 0.1]],
+                     widths=[20.0, 0.2, 0.1])
+_RBF_RATE = RBFSpec(centres=[[-1.0, 0.0, 1.0]] * 3, widths=[1.0, 1.0, 1.0])
 
 
 class BaselineSpec(_Strict):
     """The comparison controller (``law: baseline``; docs/analysis.md): command-filtered
     backstepping with linear gains. Each gain is a number (all UAVs) or one per UAV;
     k_att and k_rate may also be per axis ([roll, pitch, yaw] / [p, q, r], or per UAV
-    [[a, b, c], ...]). beta1..beta4 default to the prescribed-time law's (controller.gains).
-    ``sampling: periodic`` sends every step whatever triggers.kind says (the comparison
-    controller of the paper's Fig. 3 is sampled); ``scenario`` uses the scenario's rule."""
+    [[a, b, c], ...]). beta1..beta4 default to the prescribed-time law's (controller.gains)."""
 
-    k_v: float | list[float] = Field(default=2.0, description="speed loop, 1/s")
-    k_vi: float | list[float] = Field(default=0.0, description="speed integral, 1/s^2 (0: none)")
-    k_att: float | list[float] | list[list[float]] = Field(default=5.0, description="attitude loop, 1/s")
-    k_rate: float | list[float] | list[list[float]] = Field(default=25.0, description="rate loop, 1/s")
-    filter_tau_s: float = Field(default=0.01, gt=0.0, description="first-order command filter")
-    cross_term: bool = True
-    sampling: Literal["periodic", "scenario"] = "periodic"
-    beta1: float | list[float] | None = None
-    beta2: float | list[float] | None = None
-    beta3: float | list[float] | None = None
-    beta4: float | list[float] | None = None
+    k_v: Real | list[Real] = Field(default=2.0, description="speed loop gain, 1/s")
+    k_vi: Real | list[Real] = Field(default=0.0, description="speed integral gain, 1/s^2 (0: none)")
+    k_att: GainValue = Field(default=5.0, description="attitude loop gain, 1/s")
+    k_rate: GainValue = Field(default=25.0, description="rate loop gain, 1/s")
+    filter_tau_s: Real = Field(default=0.01, gt=0.0, description="first-order command filter time constant, s")
+    cross_term: Flag = Field(default=True, description="include the backstepping cross term")
+    sampling: Literal["periodic", "scenario"] = Field(
+        default="periodic", description="periodic: send every step whatever triggers.kind says (the paper's "
+        "Fig. 3 comparison is sampled); scenario: the scenario's trigger rule")
+    beta1: Real | list[Real] | None = Field(default=None, description="null: controller.gains.beta1")
+    beta2: Real | list[Real] | None = Field(default=None, description="null: controller.gains.beta2")
+    beta3: Real | list[Real] | None = Field(default=None, description="null: controller.gains.beta3")
+    beta4: Real | list[Real] | None = Field(default=None, description="null: controller.gains.beta4")
 
 
 class ControllerSpec(_Strict):
-    """The law and its options (docs/controller.md section 9 says what each does).
+    """The law and its options (docs/controller.md section 9 says what each does). Every field has
+    the project's recommended value as default, so `controller: {}` flies the prescribed-time law.
+    ``law: baseline`` flies the comparison controller of the ``baseline`` block (it takes its
+    consensus weights from ``gains`` unless given; Tc_s is the instant after which both are scored)."""
 
-    ``law: ptetc`` is the prescribed-time law; ``law: baseline`` the comparison
-    controller of the ``baseline`` block (the ptetc fields stay required: the
-    baseline takes its consensus weights from them unless given, and Tc_s is the
-    instant after which both are scored)."""
-
-    law: Literal["ptetc", "baseline"] = "ptetc"
-    baseline: BaselineSpec = BaselineSpec()
-    surface_law: Literal["certainty_equivalence", "paper"] = "certainty_equivalence"
-    neighbour: Literal["model", "finite_difference", "none"] = "model"
-    band_mapping: Literal["network", "agent"] = "network"
-    filter_init: Literal["rate", "virtual"] = "rate"
-    cross_term: bool = True
-    gain_cap: float = Field(ge=0.0)
-    check_loop_gain: bool = True
-    initial_lambda_v: float = 0.0
-    initial_lambda_w: float = 0.0
-    initial_g_hat: float = 0.0
-    constants: LawConstantsSpec
-    gains: dict[str, float | list[float] | list[list[float]]]
-    switches: tuple[GainSwitch, ...] = ()
-    rbf_speed: RBFSpec
-    rbf_rate: RBFSpec
+    law: Literal["ptetc", "baseline"] = Field(default="ptetc", description="ptetc: the paper's prescribed-time "
+                                              "law; baseline: the comparison controller")
+    baseline: BaselineSpec = Field(default=BaselineSpec(), description="gains of law: baseline")
+    surface_law: Literal["certainty_equivalence", "paper"] = Field(
+        default="certainty_equivalence", description="surfaces: certainty equivalence -B^-1 u2, or the "
+        "paper's (60) as read (diverges, docs/controller.md 3)")
+    neighbour: Literal["model", "finite_difference", "none"] = Field(
+        default="model", description="what neighbours' rates are taken as (docs/controller.md 4)")
+    band_mapping: Literal["network", "agent"] = Field(
+        default="network", description="state bands to consensus-error bands (docs/controller.md 5): network "
+        "keeps every state in band; agent is the paper-notes' per-UAV mapping")
+    filter_init: Literal["rate", "virtual"] = Field(default="rate", description="command filter start: "
+                                                    "the body rates, or the virtual control xi(0)")
+    cross_term: Flag = Field(default=True, description="the (P R2^-1)^T Phi term of (61); false for bands "
+                             "narrower than ~5 deg (docs/controller.md 7c)")
+    gain_cap: Real = Field(default=0.5, ge=0.0, description="sampled-data cap |feedback| <= (gain_cap/dt)|x|, "
+                           "1; 0: none (the paper's law; docs/controller.md 7b)")
+    check_loop_gain: Flag = Field(default=True, description="refuse a neighbour loop gain >= 1 "
+                                  "(docs/controller.md 4)")
+    initial_lambda_v: Real = Field(default=0.0, description="lambda_hat_v(0)")
+    initial_lambda_w: Real = Field(default=0.0, description="lambda_hat_w(0), every axis")
+    initial_g_hat: Real = Field(default=0.0, description="g_hat(0)")
+    constants: LawConstantsSpec = Field(default=LawConstantsSpec(), description="team-wide constants")
+    gains: GainsSpec = Field(default=GainsSpec(), description="gains of the law")
+    switches: tuple[GainSwitch, ...] = Field(default=(), description="gain changes in time",
+                                             examples=[[{"t_s": 10.0, "uav": 2, "gain": "k11", "value": 15.0}]])
+    rbf_speed: RBFSpec = Field(default=_RBF_SPEED, description="speed network over (V m/s, alpha rad, "
+                               "beta rad) (not given; docs/controller.md 2)")
+    rbf_rate: RBFSpec = Field(default=_RBF_RATE, description="rate network over (p, q, r) rad/s, shared by "
+                              "the axes (not given)")
 
 
 class Analysis(_Strict):
     """Bands the tracking errors x_i - x_d must settle into (the summary's settling times)."""
 
-    settle_speed_mps: float = Field(default=0.5, gt=0.0)
-    settle_angle_deg: float = Field(default=0.5, gt=0.0)
+    settle_speed_mps: Real = Field(default=0.5, gt=0.0, description="speed settling band, m/s")
+    settle_angle_deg: Real = Field(default=0.5, gt=0.0, description="attitude settling band, deg")
 
 
 class Scenario(_Strict):
-    """A scenario file, validated and immutable (:func:`load`); SI units inside except
-    where a field's name says otherwise (``_deg``). :meth:`with_changes` makes changed copies."""
+    """A scenario file, validated and immutable (:func:`load`): the UAVs, what they are
+    commanded, the plant, and the controller (closed loop, `ptetc run`) or the open-loop
+    inputs (`ptetc crosscheck`). SI units inside except where a field's name says otherwise
+    (``_deg``). :meth:`with_changes` makes changed copies."""
 
-    name: str
-    description: str = ""
-    aircraft: str = "ptetc_uav"
-    rate_convention: Literal["per_rad_s", "nondimensional"] | None = None
-    plant: Literal["analytic", "jsbsim"] = "analytic"
-    environment: Literal["matched", "standard"] = "matched"
-    dt_s: float = Field(gt=0.0)
-    duration_s: float = Field(gt=0.0)
-    seed: int = 0
-    log_every: int = Field(default=1, ge=1, description="log every k-th step")
-    uavs: tuple[InitialState, ...] = Field(min_length=1)
-    open_loop: OpenLoop | None = None
-    crosscheck: CrossCheck = CrossCheck()
-    reference: Reference = Reference()
-    topology: dict[str, Any] | None = None
-    disturbances: Disturbance = Disturbance()
-    triggers: Triggers = Triggers()
-    controller: ControllerSpec | None = None
-    analysis: Analysis = Analysis()
-    stop_on_band_exit: bool = True
+    name: str = Field(description="name of the scenario (default run directories are named after it)",
+                      examples=["paper"])
+    description: str = Field(default="", description="free text")
+    aircraft: str = Field(default="ptetc_uav", description="aircraft folder aircraft/<name>/ with "
+                          "coefficients.yaml (and <name>.xml for JSBSim)")
+    rate_convention: Literal["per_rad_s", "nondimensional"] | None = Field(
+        default=None, description="how the rate derivatives multiply the rates; null: the coefficient file's")
+    plant: Literal["analytic", "jsbsim"] = Field(default="analytic", description="the plant flown "
+                                                 "(`ptetc run --plant` overrides)")
+    environment: Literal["matched", "standard"] = Field(
+        default="matched", description="JSBSim environment: matched to the analytic model, or standard "
+        "atmosphere, WGS84 gravity, rotating Earth")
+    dt_s: Real = Field(gt=0.0, description="fixed step of plant and controller, s", examples=[0.001])
+    duration_s: Real = Field(gt=0.0, description="length of the run, s", examples=[40.0])
+    seed: Count = Field(default=0, description="random seed")
+    log_every: Count = Field(default=1, ge=1, description="log every k-th step in log.csv (events.csv keeps "
+                             "every event); at most the number of steps")
+    uavs: tuple[InitialState, ...] = Field(min_length=1, description="the UAVs, numbered 1, 2, ... in order")
+    open_loop: OpenLoop | None = Field(default=None, description="open-loop inputs (needed by `ptetc crosscheck`)")
+    crosscheck: CrossCheck = Field(default=CrossCheck(), description="cross-check tolerances")
+    reference: Reference = Field(default=Reference(), description="the leader's commands")
+    topology: dict[str, Any] | None = Field(
+        default=None, description="communication graph: {edges: [[i, j], ...] or [[i, j, weight], ...] | "
+        "adjacency: N x N, directed: false, leader: [UAV numbers] or {uav: weight}}; null: the line "
+        "1-2-3 with every UAV seeing the leader (3 UAVs only)",
+        examples=[{"edges": [[1, 2], [2, 3]], "leader": [1, 2, 3]}])
+    disturbances: Disturbance = Field(default=Disturbance(), description="disturbances of eq. (1)")
+    triggers: Triggers = Field(default=Triggers(), description="event-trigger rule and thresholds")
+    controller: ControllerSpec | None = Field(default=None, description="the controller (needed by `ptetc run`)")
+    analysis: Analysis = Field(default=Analysis(), description="settling bands of the summary")
+    stop_on_band_exit: Flag = Field(default=True, description="stop the run when a state leaves its band "
+                                    "(false: count the violations)")
 
     #: Set by load(): where the file came from (for error messages).
     source: str = Field(default="<memory>", exclude=True)
@@ -290,6 +402,12 @@ class Scenario(_Strict):
     def _steps_fit(self):
         if self.dt_s > self.duration_s:
             raise ValueError("dt_s must not exceed duration_s")
+        if self.duration_s / self.dt_s > MAX_STEPS:
+            raise ValueError(f"duration_s / dt_s = {self.duration_s / self.dt_s:.3g} steps, more than "
+                             f"{MAX_STEPS:.0e}: raise dt_s or shorten duration_s")
+        if self.log_every > self.n_steps:
+            raise ValueError(f"log_every = {self.log_every} is larger than the {self.n_steps} steps of "
+                             "the run (nothing after t = 0 would be logged)")
         return self
 
     @field_validator("topology")
@@ -397,29 +515,39 @@ def _set_path(data: dict, path: str, value, source: str) -> None:
 
 
 def load(path: str | Path) -> Scenario:
-    """Read and validate a scenario file; raises ConfigError on any problem."""
-    path = Path(path)
-    if not path.is_file():
-        raise ConfigError(path, "", "scenario file not found")
-    try:
-        raw = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(exc, "problem", None) or "invalid YAML"
-        raise ConfigError(path, "", f"YAML syntax error{where}: {problem}") from None
-    if not isinstance(raw, dict):
-        raise ConfigError(path, "", "expected a mapping of scenario fields at the top level")
+    """Read and validate a scenario file.
+
+    Raises
+    ------
+    ConfigError
+        One problem (the file itself: missing, unreadable, not YAML, not a mapping), or
+        ConfigErrors with every problem of the fields found (each naming file, field, reason).
+    """
+    raw = read_mapping(path, "scenario file")
     return _validate(raw, str(path))
 
 
 def _validate(raw: dict, source: str) -> Scenario:
+    """Scenario from raw data; every problem found (bad numbers, then pydantic's) in one ConfigErrors."""
+    problems = {}                                   # field -> reason, in the order found
+    for loc, reason in bad_numbers(raw):
+        problems.setdefault(_field_path(loc), reason)
     try:
         scenario = Scenario.model_validate(raw)
     except ValidationError as exc:
-        err = exc.errors()[0]
-        raise ConfigError(source, _field_path(err["loc"]), _reason(err)) from None
+        errors = exc.errors()
+        for err in errors:
+            # a list with a bad item is not also "too short" (pydantic says so after dropping it)
+            if err["type"] == "too_short" and any(
+                    e["loc"][:len(err["loc"])] == err["loc"] and e is not err for e in errors):
+                continue
+            problems.setdefault(_field_path(err["loc"]), _reason(err))
+    if problems:
+        raise_all(ConfigError(source, field, reason) for field, reason in problems.items())
     return scenario.model_copy(update={"source": source})
+
+
+_UNION_TAGS = ("float", "int", "bool", "str", "none")
 
 
 def _field_path(loc: tuple) -> str:
@@ -427,8 +555,8 @@ def _field_path(loc: tuple) -> str:
     for item in loc:
         if isinstance(item, int):
             parts.append(f"[{item}]")
-        elif item in ("function-after", "function-before") or "[" in str(item):
-            continue
+        elif str(item) in _UNION_TAGS or str(item).startswith("function-") or "[" in str(item):
+            continue                    # pydantic's names of union members and validators
         else:
             parts.append(("." if parts else "") + str(item))
     return "".join(parts) or "(top level)"
@@ -437,9 +565,11 @@ def _field_path(loc: tuple) -> str:
 def _reason(err: dict) -> str:
     kind = err["type"]
     if kind == "extra_forbidden":
-        return "unknown key"
+        return "unknown key" + _suggestion(err["loc"])
     if kind == "missing":
         return "required field is missing"
+    if kind in ("float_type", "int_type") and isinstance(err.get("input"), bool):
+        return f"expected a number, got the boolean {str(err['input']).lower()} (booleans are not numbers)"
     msg = err["msg"]
     if msg.startswith("Value error, "):
         msg = msg[len("Value error, "):]
@@ -447,3 +577,31 @@ def _reason(err: dict) -> str:
         shown = repr(err["input"])
         return f"{msg} (got {shown[:60]})"
     return msg
+
+
+def _suggestion(loc: tuple) -> str:
+    """' (did you mean ...?)' or ' (allowed: ...)' for the unknown key at the end of ``loc``."""
+    model = Scenario
+    for item in loc[:-1]:
+        if isinstance(item, int):
+            continue
+        field = model.model_fields.get(item) if model is not None else None
+        model = _model_in(field.annotation) if field is not None else None
+    if model is None:
+        return ""
+    allowed = list(model.model_fields)
+    close = difflib.get_close_matches(str(loc[-1]), allowed, n=1, cutoff=0.6)
+    if close:
+        return f" (did you mean '{close[0]}'?)"
+    return f" (allowed: {', '.join(allowed)})" if len(allowed) <= 12 else ""
+
+
+def _model_in(annotation):
+    """The pydantic model class inside a field's type (X, X | None, tuple[X, ...]), or None."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for arg in typing.get_args(annotation):
+        found = _model_in(arg)
+        if found is not None:
+            return found
+    return None

@@ -20,7 +20,7 @@ from ptetc_fdm.control import ptetc as P
 from ptetc_fdm.control.law_types import SIGNAL_NAMES
 from ptetc_fdm.control.rbf import grid_net
 from ptetc_fdm.control.triggers import TriggerSpec, make_trigger
-from ptetc_fdm.errors import ConfigError, SimulationStopped
+from ptetc_fdm.errors import ConfigError, SimulationStopped, raise_all
 from ptetc_fdm.plants import OBS_NAMES, make_plant
 from ptetc_fdm.provenance import provenance
 from ptetc_fdm.sim.record import MAX_VALUE_BYTES, StreamingTableCSV, format_events, read_back
@@ -110,25 +110,50 @@ def sample_references(scenario: Scenario, grid: np.ndarray) -> P.ReferenceSample
     return P.ReferenceSamples(v, vdot, att, attdot)
 
 
-def sample_bands(scenario: Scenario, grid: np.ndarray) -> P.StateBands:
-    """The true-state bands (K, N, 4) over (V, roll, pitch, yaw), SI."""
+def sample_bands(scenario: Scenario, grid: np.ndarray, refs: P.ReferenceSamples | None = None) -> P.StateBands:
+    """The true-state bands (K, N, 4) over (V, roll, pitch, yaw), SI; with ``refs``, each
+    band must also hold the reference (lo < x_d < hi). Raises every band's problem at once."""
     k, n = grid.shape[0], scenario.n_uav
     out = [np.empty((k, n, 4)) for _ in range(4)]
+    problems = []
     for i, uav in enumerate(scenario.uavs):
         for j, band in enumerate(uav.bands.bands()):
+            field = f"uavs[{i}].bands.{band.name}"
             try:
                 lo, hi, lo_dot, hi_dot = band.sample(grid)
             except ValueError as err:
-                raise _config_error(scenario, f"uavs[{i}].bands.{band.name}", err) from None
+                problems.append(_config_error(scenario, field, err))
+                continue
             for arr, val in zip(out, (lo, hi, lo_dot, hi_dot)):
                 arr[:, i, j] = val
+            if refs is not None:
+                x_d = refs.V_d if j == 0 else refs.att_d[:, j - 1]
+                outside = np.flatnonzero(~((lo < x_d) & (x_d < hi)))
+                if outside.size:
+                    m, scale = outside[0], 1.0 if j == 0 else 1.0 / DEG
+                    problems.append(ConfigError(
+                        scenario.source, field,
+                        f"the reference {x_d[m] * scale:g} is outside the band ({lo[m] * scale:g}, "
+                        f"{hi[m] * scale:g}) at t = {grid[m]:g} s"))
+    raise_all(problems)
     return P.StateBands(*out)
+
+
+def _attempt(problems: list, fn, *args):
+    """fn(*args), or None with its ConfigError kept in ``problems``: every independent part
+    of a run is checked, and all their problems reported at once."""
+    try:
+        return fn(*args)
+    except ConfigError as err:
+        problems.append(err)
+        return None
 
 
 class RunInputs:
     """The disturbances (d_v, d_w), state bands and references of a scenario for grid
     steps k0..k1-1: ``inputs(k0, k1) -> ((d_v, d_w), StateBands, ReferenceSamples)``,
-    sampled when asked (the same values as on the whole grid, row for row)."""
+    sampled when asked (the same values as on the whole grid, row for row). Raises
+    ConfigError with every problem of those steps."""
 
     def __init__(self, scenario: Scenario, grid: np.ndarray):
         self.scenario, self.grid = scenario, grid
@@ -136,8 +161,18 @@ class RunInputs:
 
     def __call__(self, k0: int, k1: int):
         grid = self.grid[k0:k1]
-        return (self.model.sample(grid), sample_bands(self.scenario, grid),
-                sample_references(self.scenario, grid))
+        problems = []
+        refs = _attempt(problems, sample_references, self.scenario, grid)
+        bands = _attempt(problems, sample_bands, self.scenario, grid, refs)
+        dist = _attempt(problems, self._disturbances, grid)
+        raise_all(problems)
+        return dist, bands, refs
+
+    def _disturbances(self, grid: np.ndarray) -> tuple:
+        try:
+            return self.model.sample(grid)
+        except ValueError as err:
+            raise _config_error(self.scenario, "disturbances", err) from None
 
 
 def _check_blocks(scenario: Scenario, inputs: RunInputs, controller) -> None:
@@ -160,11 +195,14 @@ def _check_blocks(scenario: Scenario, inputs: RunInputs, controller) -> None:
 def gain_schedule(scenario: Scenario) -> G.GainSchedule:
     spec = scenario.controller
     try:
-        base = G.make_gains(scenario.n_uav, **spec.gains)
+        base = G.make_gains(scenario.n_uav, **spec.gains.model_dump())
+    except ValueError as err:
+        raise _config_error(scenario, "controller.gains", err) from None
+    try:
         switches = [G.Switch(s.t_s, s.uav - 1, s.gain, s.value) for s in spec.switches]
         return G.GainSchedule(base, switches)
     except ValueError as err:
-        raise _config_error(scenario, "controller.gains", err) from None
+        raise _config_error(scenario, "controller.switches", err) from None
 
 
 def triggers(scenario: Scenario, kind: str | None = None) -> tuple[TriggerSpec, TriggerSpec]:
@@ -192,27 +230,29 @@ def build(scenario: Scenario, plant: str | None = None, trigger: str | None = No
     spec = scenario.controller
     if spec.law == "baseline" and trigger is None and spec.baseline.sampling == "periodic":
         trigger = "periodic"
-    params = load_params(coefficient_file(scenario.aircraft), scenario.rate_convention)
     grid = np.arange(scenario.n_steps) * scenario.dt_s
-    inputs = RunInputs(scenario, grid)
-    _, bands, refs = inputs(0, min(grid.shape[0], BLOCK_STEPS))       # the first block
-    top = scenario.graph()
+    problems = []
+    params = _attempt(problems, load_params, coefficient_file(scenario.aircraft), scenario.rate_convention)
+    inputs = _attempt(problems, RunInputs, scenario, grid)
+    first = _attempt(problems, inputs, 0, min(grid.shape[0], BLOCK_STEPS)) if inputs is not None else None
+    _, bands, refs = first or (None, None, None)                        # the first block
+    top = _attempt(problems, scenario.graph)
     thrust_tr, surf_tr = triggers(scenario, trigger)
     if spec.law == "baseline":           # (it takes the references of the whole run)
+        raise_all(problems)
         controller = _build_baseline(scenario, params, top, sample_references(scenario, grid),
                                      thrust_tr, surf_tr)
         _check_blocks(scenario, inputs, controller)
         return Setup(scenario, params, plant or scenario.plant, environment or scenario.environment,
                      grid, inputs, thrust_tr, surf_tr, controller)
     c = spec.constants
-    try:
-        rbf_v = grid_net(spec.rbf_speed.centres, spec.rbf_speed.widths)
-        rbf_w = grid_net(spec.rbf_rate.centres, spec.rbf_rate.widths)
-    except ValueError as err:
-        raise _config_error(scenario, "controller.rbf", err) from None
+    schedule = _attempt(problems, gain_schedule, scenario)
+    rbf_v = _attempt(problems, _rbf, scenario, "controller.rbf_speed", spec.rbf_speed)
+    rbf_w = _attempt(problems, _rbf, scenario, "controller.rbf_rate", spec.rbf_rate)
+    raise_all(problems)
     try:
         controller = P.build_controller(
-            params, P.Graph(top.adjacency, top.leader), gain_schedule(scenario),
+            params, P.Graph(top.adjacency, top.leader), schedule,
             G.LawConstants(c.mu, c.Tc_s, c.Tf_s, c.varsigma, c.iota), thrust_tr, surf_tr,
             refs, bands, scenario.dt_s, band_mapping=spec.band_mapping, rbf_v=rbf_v, rbf_w=rbf_w,
             surface_law=spec.surface_law, neighbour=spec.neighbour, filter_init=spec.filter_init,
@@ -227,6 +267,13 @@ def build(scenario: Scenario, plant: str | None = None, trigger: str | None = No
                  grid, inputs, thrust_tr, surf_tr, controller)
 
 
+def _rbf(scenario: Scenario, field: str, spec):
+    try:
+        return grid_net(spec.centres, spec.widths)
+    except ValueError as err:
+        raise _config_error(scenario, field, err) from None
+
+
 def _build_baseline(scenario: Scenario, params, top, refs, thrust_tr, surf_tr):
     """The comparison controller of controller.baseline (betas from controller.gains unless given)."""
     from ptetc_fdm.control import baseline as B
@@ -236,10 +283,7 @@ def _build_baseline(scenario: Scenario, params, top, refs, thrust_tr, surf_tr):
     betas = {}
     for name in ("beta1", "beta2", "beta3", "beta4"):
         value = getattr(bs, name)
-        betas[name] = spec.gains.get(name) if value is None else value
-        if betas[name] is None:
-            raise ConfigError(scenario.source, f"controller.baseline.{name}",
-                              "not given here nor in controller.gains")
+        betas[name] = getattr(spec.gains, name) if value is None else value
     try:
         gains = B.make_gains(scenario.n_uav, bs.k_v, bs.k_vi, bs.k_att, bs.k_rate, **betas)
     except ValueError as err:
