@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import (BaseModel, ConfigDict, Field, Strict, ValidationError, field_validator,
+from pydantic import (BaseModel, ConfigDict, Field, PrivateAttr, Strict, ValidationError, field_validator,
                       model_validator)
 
 from ptetc_fdm.aircraft.params import find_aircraft
@@ -386,8 +386,13 @@ class Scenario(_Strict):
     stop_on_band_exit: Flag = Field(default=True, description="stop the run when a state leaves its band "
                                     "(false: count the violations)")
 
-    #: Set by load(): where the file came from (for error messages).
-    source: str = Field(default="<memory>", exclude=True)
+    #: Set by load(): where the file came from (for error messages); not a field of the file.
+    _source: str = PrivateAttr(default="<memory>")
+
+    @property
+    def source(self) -> str:
+        """The file the scenario was read from ('<memory>' if none)."""
+        return self._source
 
     @field_validator("aircraft")
     @classmethod
@@ -544,7 +549,8 @@ def _validate(raw: dict, source: str) -> Scenario:
             problems.setdefault(_field_path(err["loc"]), _reason(err))
     if problems:
         raise_all(ConfigError(source, field, reason) for field, reason in problems.items())
-    return scenario.model_copy(update={"source": source})
+    scenario._source = source
+    return scenario
 
 
 _UNION_TAGS = ("float", "int", "bool", "str", "none")
