@@ -122,7 +122,7 @@ def sample_bands(scenario: Scenario, grid: np.ndarray, refs: P.ReferenceSamples 
             try:
                 lo, hi, lo_dot, hi_dot = band.sample(grid)
             except ValueError as err:
-                problems.append(_config_error(scenario, field, err))
+                problems.append(ConfigError(scenario.source, field, getattr(err, "reason", str(err))))
                 continue
             for arr, val in zip(out, (lo, hi, lo_dot, hi_dot)):
                 arr[:, i, j] = val

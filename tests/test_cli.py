@@ -1,0 +1,153 @@
+"""The command line: one-line argparse errors, --version, and `validate` making every check
+`run` makes (run refusing at the same points, before any run directory exists)."""
+
+import pytest
+import yaml
+
+from ptetc_fdm import __version__
+from ptetc_fdm.cli import main
+
+PAPER = yaml.safe_load(open("scenarios/paper.yaml"))
+
+
+def variant(tmp_path, changes: dict, base=PAPER, name="s.yaml"):
+    """The scenario with dotted-path changes ('uavs.0.bands.roll_deg': {...}); None deletes."""
+    data = yaml.safe_load(yaml.safe_dump(base))
+    for dotted, value in changes.items():
+        node, keys = data, dotted.split(".")
+        for k in keys[:-1]:
+            node = node[int(k)] if k.isdigit() else node[k]
+        last = int(keys[-1]) if keys[-1].isdigit() else keys[-1]
+        if value is None:
+            del node[last]
+        else:
+            node[last] = value
+    path = tmp_path / name
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def errors(capsys) -> list[str]:
+    err = capsys.readouterr().err
+    lines = err.splitlines()
+    assert all(line.startswith("ptetc: error: ") for line in lines), err
+    assert "Traceback" not in err
+    return lines
+
+
+@pytest.mark.parametrize("argv,expected", [
+    (["run", "x.yaml", "--plnt", "jsbsim"], "ptetc: error: run: unknown option --plnt (see ptetc run --help)"),
+    (["run"], "run: the following arguments are required: scenario (see ptetc run --help)"),
+    (["run", "x.yaml", "--plant", "xplane"], "run: argument --plant: invalid choice: 'xplane'"),
+    (["compare", "x.yaml", "--jobs", "two"], "compare: argument --jobs: invalid int value: 'two'"),
+    (["validate", "a.yaml", "b.yaml"], "validate: unexpected argument b.yaml (see ptetc validate --help)"),
+    (["fly", "x.yaml"], "argument command: invalid choice: 'fly'"),
+    ([], "the following arguments are required: command (see ptetc --help)"),
+])
+def test_argparse_errors_are_one_line_with_a_help_hint(argv, expected, capsys):
+    assert main(argv) == 2
+    (line,) = errors(capsys)
+    assert expected in line and line.endswith("--help)")
+
+
+def test_version(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["--version"])
+    assert info.value.code == 0
+    assert capsys.readouterr().out.strip() == f"ptetc {__version__}"
+
+
+def test_validate_ok_names_what_the_file_is_for(capsys):
+    assert main(["validate", "scenarios/paper.yaml"]) == 0
+    assert "OK for run (3 UAVs, 40000 steps" in capsys.readouterr().out
+    assert main(["validate", "scenarios/crosscheck.yaml"]) == 0
+    assert "OK for crosscheck" in capsys.readouterr().out
+
+
+# Each passes load() and fails in build(): validate must find it, and run refuse it the same way.
+BUILD_ERRORS = {
+    "topology names UAV 4 of 3": ({"topology.edges": [[1, 2], [2, 3], [3, 4]]}, "topology.edges", "UAV 4"),
+    "gain per UAV for 2 of 3": ({"controller.gains.k21": [[5.0], [10.0]]}, "controller.gains", "k21"),
+    "empty band": ({"uavs.0.bands.roll_deg": {"abs": "1 - t"}}, "uavs[0].bands.roll_deg", "empty at t = 1"),
+    "reference leaves band": ({"uavs.1.bands.speed_mps": {"lower": 0.0, "upper": 30.0}},
+                              "uavs[1].bands.speed_mps", "reference 30"),
+    "network band empty": ({"controller.gains.beta4": 1.0}, "controller", "reduce beta2/beta4"),
+    "loop gain": ({"controller.gains.beta2": 2.0, "controller.band_mapping": "agent"}, "controller",
+                  "neighbour loop gain"),
+    "rbf widths": ({"controller.rbf_speed.widths": [20.0, 0.2]}, "controller.rbf_speed", "widths"),
+    "switch for UAV 5": ({"controller.switches": [{"t_s": 1.0, "uav": 5, "gain": "k11", "value": 1.0}]},
+                         "controller.switches", "team has 3"),
+    "disturbance rows": ({"disturbances.d_v_mps2": [[0, 0, 0]] * 4}, "disturbances", "4"),
+    "disturbance overflows": ({"disturbances.d_v_mps2": ["exp(1000*t)", 0, 0]}, "disturbances",
+                              "not finite"),
+    "no controller, no open_loop": ({"controller": None}, "controller", "neither"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BUILD_ERRORS))
+def test_validate_finds_what_run_would_refuse(tmp_path, case, capsys):
+    changes, field, reason = BUILD_ERRORS[case]
+    path = variant(tmp_path, dict(changes, duration_s=2.0, plant="analytic"))
+    assert main(["validate", str(path)]) == 2
+    found = errors(capsys)
+    assert any(f"{path}: {field}" in line and reason in line for line in found), found
+    out = tmp_path / "run"
+    assert main(["run", str(path), "--out", str(out), "--quiet"]) == 2
+    if case == "no controller, no open_loop":       # run's own words: it needs a controller
+        assert "controller" in errors(capsys)[0]
+    else:
+        assert errors(capsys) == found
+    assert not out.exists()
+
+
+def test_every_problem_is_reported_each_on_its_line(tmp_path, capsys):
+    path = variant(tmp_path, {"uavs.0.bands.roll_deg": {"abs": "1 - t"}, "controller.gains.k21": [[5.0]],
+                              "topology.edges": [[1, 2], [2, 3], [3, 4]], "disturbances.d_v_mps2": [[0, 0, 0]] * 4})
+    assert main(["validate", str(path)]) == 2
+    fields = [line.split(": ")[3] for line in errors(capsys)]
+    assert fields == ["uavs[0].bands.roll_deg", "topology.edges", "disturbances", "controller.gains"]
+
+
+def test_load_errors_all_reported_with_the_unknown_key_and_a_suggestion(tmp_path, capsys):
+    path = variant(tmp_path, {"seeed": 3, "dt_s": True, "duration_s": float("nan"),
+                              "uavs.0.phi_degg": 1.0, "controller.gains.k11": "abc"})
+    assert main(["validate", str(path)]) == 2
+    found = errors(capsys)
+    assert len(found) == 5
+    for expected in ("seeed: unknown key (did you mean 'seed'?)", "uavs[0].phi_degg: unknown key (did you "
+                     "mean 'phi_deg'?)", "dt_s: expected a number, got the boolean true",
+                     "duration_s: not a finite number", "controller.gains.k11:"):
+        assert any(f"{path}: {expected}" in line for line in found), (expected, found)
+
+
+LEADER_FOLLOWER = {
+    "name": "lf", "dt_s": 0.001, "duration_s": 1.0,
+    "uavs": [{"x_m": 10.0 * i, "V_mps": v} for i, v in enumerate((20.0, 19.0, 21.0, 20.5, 19.5))],
+    "reference": {"speed_mps": {"initial": 20.0, "segments": [[0.0, 40.0, 1.0]]}},
+    "topology": {"edges": [[1, 2], [2, 3], [3, 4], [4, 5], [5, 1]], "leader": [1]},
+    "controller": {},
+}
+
+
+@pytest.mark.parametrize("edges", [[[1, 2], [2, 3], [3, 4], [4, 5], [5, 1]], [[1, 2], [2, 3], [3, 4], [4, 5]]],
+                         ids=["ring", "line"])
+def test_leader_follower_refused_with_a_true_reason_and_fixes_that_fly(tmp_path, edges, capsys):
+    path = variant(tmp_path, {"topology.edges": edges}, base=LEADER_FOLLOWER)
+    assert main(["validate", str(path)]) == 2
+    (line,) = errors(capsys)
+    assert "UAV 2 has no leader link" in line and "whatever beta2/beta4" in line
+    assert "add it to topology.leader" in line and "band_mapping: agent" in line
+    # First fix: every UAV sees the leader.
+    fixed = variant(tmp_path, {"topology.edges": edges, "topology.leader": [1, 2, 3, 4, 5]},
+                    base=LEADER_FOLLOWER, name="all.yaml")
+    assert main(["run", str(fixed), "--out", str(tmp_path / "all"), "--quiet"]) == 0
+    # Second fix: the agent mapping; then the loop gain says what to do, and that flies too.
+    agent = variant(tmp_path, {"topology.edges": edges, "controller.band_mapping": "agent"},
+                    base=LEADER_FOLLOWER, name="agent.yaml")
+    capsys.readouterr()
+    assert main(["validate", str(agent)]) == 2
+    (line,) = errors(capsys)
+    assert "UAV 2, 3, 4, 5 without a leader link" in line and "neighbour: none" in line
+    flies = variant(tmp_path, {"topology.edges": edges, "controller.band_mapping": "agent",
+                               "controller.neighbour": "none"}, base=LEADER_FOLLOWER, name="none.yaml")
+    assert main(["run", str(flies), "--out", str(tmp_path / "none"), "--quiet"]) == 0
