@@ -105,7 +105,7 @@ def test_every_problem_is_reported_each_on_its_line(tmp_path, capsys):
                               "topology.edges": [[1, 2], [2, 3], [3, 4]], "disturbances.d_v_mps2": [[0, 0, 0]] * 4})
     assert main(["validate", str(path)]) == 2
     fields = [line.split(": ")[3] for line in errors(capsys)]
-    assert fields == ["uavs[0].bands.roll_deg", "topology.edges", "disturbances.d_v", "controller.gains"]
+    assert fields == ["uavs[0].bands.roll_deg", "topology.edges", "disturbances.d_v_mps2", "controller.gains"]
 
 
 def test_load_errors_all_reported_with_the_unknown_key_and_a_suggestion(tmp_path, capsys):

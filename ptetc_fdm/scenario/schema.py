@@ -440,8 +440,7 @@ class Scenario(_Strict):
         try:
             return Disturbances.from_data(self.disturbances.d_v_mps2, self.disturbances.d_w_radps2, self.n_uav)
         except ValueError as err:
-            raise ConfigError(self.source, "disturbances" + (f".{err.field}" if getattr(err, "field", "") else ""),
-                              getattr(err, "reason", str(err))) from None
+            raise disturbance_error(self.source, err) from None
 
     @property
     def n_uav(self) -> int:
@@ -517,6 +516,16 @@ def _set_path(data: dict, path: str, value, source: str) -> None:
         else:
             raise ConfigError(source, path, f"{here} is a value ({node!r}), not a mapping or list")
         node = node[key] if depth < len(keys) - 1 else None
+
+
+def disturbance_error(source: str, err: ValueError) -> ConfigError:
+    """A DisturbanceError as a ConfigError whose field is the file's key (d_v[2][x] ->
+    disturbances.d_v_mps2[2][x]: UAV 2, body x)."""
+    field = getattr(err, "field", "")
+    for short, key in (("d_v", "d_v_mps2"), ("d_w", "d_w_radps2")):
+        if field.startswith(short):
+            field = key + field[len(short):]
+    return ConfigError(source, "disturbances" + (f".{field}" if field else ""), getattr(err, "reason", str(err)))
 
 
 def load(path: str | Path) -> Scenario:

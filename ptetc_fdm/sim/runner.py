@@ -25,7 +25,7 @@ from ptetc_fdm.plants import OBS_NAMES, make_plant
 from ptetc_fdm.provenance import provenance
 from ptetc_fdm.sim.record import MAX_VALUE_BYTES, StreamingTableCSV, format_events, read_back
 from ptetc_fdm.scenario.references import AttitudeReference, SpeedReference, signal
-from ptetc_fdm.scenario.schema import DEG, Scenario
+from ptetc_fdm.scenario.schema import DEG, Scenario, disturbance_error
 from ptetc_fdm.sim.loop import BLOCK_STEPS, ArrayRecorder, run_closed_loop
 
 REF_COLUMNS = ("V_d_mps", "V_d_dot_mps2", "phi_d_rad", "theta_d_rad", "psi_d_rad")
@@ -172,7 +172,7 @@ class RunInputs:
         try:
             return self.model.sample(grid)
         except ValueError as err:
-            raise _config_error(self.scenario, "disturbances", err) from None
+            raise disturbance_error(self.scenario.source, err) from None
 
 
 def _check_blocks(scenario: Scenario, inputs: RunInputs, controller) -> None:
