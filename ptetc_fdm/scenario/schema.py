@@ -13,8 +13,7 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import (BaseModel, ConfigDict, Field, PrivateAttr, Strict, ValidationError, field_validator,
-                      model_validator)
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, Strict, ValidationError, field_validator
 
 from ptetc_fdm.aircraft.params import find_aircraft
 from ptetc_fdm.errors import ConfigError, raise_all
@@ -403,17 +402,28 @@ class Scenario(_Strict):
             raise ValueError(err.reason if err.field else str(err)) from None
         return name
 
-    @model_validator(mode="after")
-    def _steps_fit(self):
-        if self.dt_s > self.duration_s:
-            raise ValueError("dt_s must not exceed duration_s")
-        if self.duration_s / self.dt_s > MAX_STEPS:
-            raise ValueError(f"duration_s / dt_s = {self.duration_s / self.dt_s:.3g} steps, more than "
-                             f"{MAX_STEPS:.0e}: raise dt_s or shorten duration_s")
-        if self.log_every > self.n_steps:
-            raise ValueError(f"log_every = {self.log_every} is larger than the {self.n_steps} steps of "
-                             "the run (nothing after t = 0 would be logged)")
-        return self
+    @field_validator("duration_s")
+    @classmethod
+    def _steps_fit(cls, duration, info):
+        dt = info.data.get("dt_s")
+        if dt is None:                              # dt_s itself is wrong: said there
+            return duration
+        if dt > duration:
+            raise ValueError(f"dt_s = {dt:g} must not exceed duration_s")
+        if duration / dt > MAX_STEPS:
+            raise ValueError(f"duration_s / dt_s = {duration / dt:.3g} steps, more than {MAX_STEPS:.0e}: "
+                             "raise dt_s or shorten duration_s")
+        return duration
+
+    @field_validator("log_every")
+    @classmethod
+    def _logged(cls, every, info):
+        if "dt_s" in info.data and "duration_s" in info.data:
+            steps = int(round(info.data["duration_s"] / info.data["dt_s"]))
+            if every > steps:
+                raise ValueError(f"{every} is larger than the {steps} steps of the run "
+                                 "(nothing after t = 0 would be logged)")
+        return every
 
     @field_validator("topology")
     @classmethod

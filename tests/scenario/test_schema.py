@@ -83,3 +83,106 @@ def test_no_traceback_from_the_installed_entry_point(tmp_path):
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr
     assert proc.stderr.count("\n") == 1 and "dt_s" in proc.stderr
+
+
+# Each refused at load with one line naming the field (bad values anywhere, booleans, steps).
+LOAD_ERRORS = {
+    "nan": ("duration_s: 1.0", "duration_s: .nan", "duration_s", "not a finite number"),
+    "inf": ("V_mps: 20.0", "V_mps: .inf", "uavs[0].V_mps", "not a finite number"),
+    "1e308": ("x_m: -20.0", "x_m: 1e308", "uavs[0].x_m", "magnitude above 1e+12"),
+    "huge integer": ("x_m: -20.0", "x_m: " + "9" * 400, "uavs[0].x_m", "an integer of 400 digits"),
+    "boolean step": ("dt_s: 0.001", "dt_s: true", "dt_s", "booleans are not numbers"),
+    "quoted number": ("dt_s: 0.001", "dt_s: '0.001'", "dt_s", "valid number"),
+    "float count": ("name: t", "name: t\nlog_every: 2.0", "log_every", "valid integer"),
+    "log_every beyond steps": ("name: t", "name: t\nlog_every: 1001", "log_every", "larger than the 1000 steps"),
+    "too many steps": ("dt_s: 0.001", "dt_s: 1.0e-300", "duration_s", "steps, more than"),
+    "nan in an expression list": ("name: t", "name: t\ndisturbances: {d_v_mps2: [.nan, 0, 0]}",
+                                  "disturbances.d_v_mps2[0]", "not a finite number"),
+    "duplicate key": ("name: t", "name: t\nname: u", "", "key 'name' given twice"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(LOAD_ERRORS))
+def test_bad_values_refused_at_load(tmp_path, case, capsys):
+    old, new, field, reason = LOAD_ERRORS[case]
+    assert old in GOOD
+    path = write(tmp_path, GOOD.replace(old, new))
+    assert main(["validate", str(path)]) == 2
+    (line,) = capsys.readouterr().err.splitlines()
+    assert line.startswith(f"ptetc: error: {path}: {field}" + (": " if field else "")) and reason in line, line
+
+
+def test_1e_numbers_are_numbers(tmp_path):
+    s = scenario.load(write(tmp_path, GOOD.replace("dt_s: 0.001", "dt_s: 1e-3")))
+    assert s.dt_s == 0.001
+
+
+FILE_ERRORS = {
+    "empty": (b"", "the scenario file is empty"),
+    "only a comment": (b"# nothing\n", "the scenario file is empty"),
+    "a list": (b"- 1\n- 2\n", "got a list"),
+    "a scalar": (b"42\n", "got a int"),
+    "a string": (b"hello\n", "got a string"),
+    "binary": (bytes(range(256)) * 4, "not a UTF-8 text file"),
+    "latin-1": ("name: caf\u00e9\n".encode("latin-1"), "not a UTF-8 text file (byte 0xe9 at offset 9)"),
+    "NUL byte": (b"name: a\x00b\n", "YAML syntax error"),
+    "deep nesting": (b"a: " + b"[" * 5000 + b"]" * 5000 + b"\n", "nested too deeply"),
+    "too big": (b"#" * 1_000_001, "larger than 1000000 bytes"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(FILE_ERRORS))
+def test_unusable_files_one_line(tmp_path, case, capsys):
+    data, reason = FILE_ERRORS[case]
+    path = tmp_path / "s.yaml"
+    path.write_bytes(data)
+    assert main(["validate", str(path)]) == 2
+    (line,) = capsys.readouterr().err.splitlines()
+    assert line.startswith(f"ptetc: error: {path}: ") and reason in line, line
+
+
+def test_directory_and_overlong_path(tmp_path, capsys):
+    assert main(["validate", str(tmp_path)]) == 2
+    assert capsys.readouterr().err.strip() == f"ptetc: error: {tmp_path}: is a directory, not a scenario file"
+    long = tmp_path / ("x" * 300 + ".yaml")
+    assert main(["validate", str(long)]) == 2
+    (line,) = capsys.readouterr().err.splitlines()
+    assert "File name too long" in line and len(line) < 400
+
+
+def test_source_is_not_a_field(tmp_path):
+    with pytest.raises(ConfigError) as info:
+        scenario.load(write(tmp_path, GOOD + "source: elsewhere\n"))
+    assert info.value.field == "source" and "unknown key" in info.value.reason
+    assert scenario.load(write(tmp_path, GOOD)).source == str(tmp_path / "s.yaml")
+
+
+def test_several_problems_in_one_error(tmp_path):
+    with pytest.raises(ConfigError) as info:
+        scenario.load(write(tmp_path, GOOD.replace("dt_s: 0.001", "dt_s: -1") + "speed: 3\n"))
+    assert [(e.field, e.reason) for e in info.value.errors] == [
+        ("dt_s", "Input should be greater than 0 (got -1)"), ("speed", "unknown key (did you mean 'seed'?)")]
+    assert str(info.value).count("\n") == 1
+
+
+def test_controller_defaults_are_the_documented_values():
+    spec = scenario.ControllerSpec()
+    paper = scenario.load("scenarios/paper.yaml").controller
+    # paper.yaml spells every value out; the defaults are those of UAV 1 and the team's.
+    assert spec.model_dump(exclude={"gains", "switches"}) == paper.model_dump(exclude={"gains", "switches"})
+    for name, value in spec.gains.model_dump().items():
+        given = getattr(paper.gains, name)
+        first = given[0] if name in ("k21", "k22", "k31", "k32", "chi_w1") else given
+        assert np.array_equal(np.broadcast_to(value, np.shape(first)), first), name
+    assert spec.gains.k21 == 5.0 and spec.gains.k31 == [20.0, 25.0, 25.0]
+
+
+def test_minimal_scenario_validates_and_flies(tmp_path, capsys):
+    text = open("scenarios/minimal.yaml").read()
+    assert len([line for line in text.splitlines() if line and not line.startswith("#")]) <= 15
+    path = write(tmp_path, text.replace("duration_s: 10.0", "duration_s: 1.0"))
+    assert main(["validate", str(path)]) == 0
+    out = tmp_path / "run"
+    assert main(["run", str(path), "--plant", "analytic", "--out", str(out), "--quiet"]) == 0
+    assert "violations 0" in capsys.readouterr().out
+    assert (out / "summary.json").is_file()
