@@ -23,8 +23,9 @@ MAX_MAGNITUDE = 1e12
 MAX_VALUES = 100_000
 
 
-class _UniqueKeyLoader(yaml.SafeLoader):
-    """SafeLoader that refuses a key given twice in one mapping (safe_load keeps the last)."""
+class _UniqueKeyLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
+    """The safe loader (libyaml's when there) refusing a key given twice in one mapping
+    (safe_load keeps the last)."""
 
 
 def _mapping(loader, node, deep=False):

@@ -36,3 +36,42 @@ def test_bad_table(tmp_path, old, new, field):
     with pytest.raises(ConfigError) as info:
         load_table(corrupt(tmp_path, old, new))
     assert info.value.field == field
+
+
+@pytest.mark.parametrize("old,new,field,reason", [
+    ("m: {value: 20.64,", "m: {value: -20.64,", "mass.m.value", "must be > 0"),
+    ("m: {value: 20.64,", "m: {value: 0,", "mass.m.value", "must be > 0"),
+    ("S: {value: 1.37,", "S: {value: 0.0,", "geometry.S.value", "must be > 0"),
+    ("rho: {value: 1.29,", "rho: {value: -1.29,", "environment.rho.value", "must be > 0"),
+    ("Jxz: {value: 0.59,", "Jxz: {value: 5.0,", "mass", "not positive definite"),
+    ("Jy: {value: 7.51,", "Jy: {value: -7.51,", "mass", "not positive definite"),
+    ("Cmq: {value: -3.449,", "Cmq: {value: .nan,", "aero.Cmq.value", "not a finite number"),
+    ("Clp: {value: -0.213,", "Clp: {value: -.inf,", "aero.Clp.value", "not a finite number"),
+    ("CD0: {value: 0.5,", "CD0: {value: 1e308,", "aero.CD0.value", "magnitude above"),
+    ("CL0: {value: 0.1,", "CL0: {value: true,", "aero.CL0.value", "must be a number"),
+])
+def test_physically_impossible_or_non_finite_refused(tmp_path, old, new, field, reason):
+    with pytest.raises(ConfigError) as info:
+        load_params(corrupt(tmp_path, old, new))
+    assert info.value.field == field and reason in info.value.reason
+
+
+def test_every_problem_of_the_table_reported(tmp_path):
+    path = corrupt(tmp_path, "CD0: {value: 0.5,", "CD0: {value: .nan,")
+    path.write_text(path.read_text().replace("cbar: {value: 0.76, unit: m,", "cbar: {value: 0.76, unit: ft,")
+                    .replace("  Cn_dr:", "  Cn_dx:"))
+    with pytest.raises(ConfigError) as info:
+        load_table(path)
+    assert [e.field for e in info.value.errors] == [
+        "geometry.cbar.unit", "aero.Cn_dx", "aero.CD0.value", "aero.Cn_dr"]
+
+
+@pytest.mark.parametrize("text,reason", [
+    ("", "is empty"), ("- 1\n", "got a list"), ("m: [\n", "YAML syntax error"),
+])
+def test_unusable_table_file(tmp_path, text, reason):
+    path = tmp_path / "coefficients.yaml"
+    path.write_text(text)
+    with pytest.raises(ConfigError) as info:
+        load_table(path)
+    assert reason in info.value.reason

@@ -126,7 +126,7 @@ FILE_ERRORS = {
     "binary": (bytes(range(256)) * 4, "not a UTF-8 text file"),
     "latin-1": ("name: caf\u00e9\n".encode("latin-1"), "not a UTF-8 text file (byte 0xe9 at offset 9)"),
     "NUL byte": (b"name: a\x00b\n", "YAML syntax error"),
-    "deep nesting": (b"a: " + b"[" * 5000 + b"]" * 5000 + b"\n", "nested too deeply"),
+    "deep nesting": (b"a: " + b"[" * 5000 + b"]" * 5000 + b"\n", "nest"),
     "too big": (b"#" * 1_000_001, "larger than 1000000 bytes"),
 }
 
