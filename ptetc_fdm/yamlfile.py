@@ -76,7 +76,7 @@ def read_mapping(path: Path | str, what: str) -> dict:
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(exc, "problem", None) or "invalid YAML"
+        problem = getattr(exc, "problem", None) or getattr(exc, "reason", None) or str(exc) or "invalid YAML"
         raise ConfigError(path, "", f"YAML syntax error{where}: {problem}") from None
     except RecursionError:
         raise ConfigError(path, "", "YAML nested too deeply") from None
@@ -91,7 +91,8 @@ def read_mapping(path: Path | str, what: str) -> dict:
 
 def bad_numbers(data, loc: tuple = ()) -> list[tuple[tuple, str]]:
     """(location, reason) of every number in ``data`` (nested dicts and lists) that is
-    not finite or larger in magnitude than MAX_MAGNITUDE; booleans are not numbers here."""
+    not finite or larger in magnitude than MAX_MAGNITUDE; booleans are not numbers here.
+    Beyond MAX_VALUES values, that alone (location ()) is the answer."""
     found: list[tuple[tuple, str]] = []
     stack = [(loc, data)]
     seen = 0
@@ -99,8 +100,7 @@ def bad_numbers(data, loc: tuple = ()) -> list[tuple[tuple, str]]:
         where, value = stack.pop()
         seen += 1
         if seen > MAX_VALUES:
-            found.append(((), f"more than {MAX_VALUES} values (YAML aliases expanding?)"))
-            break
+            return [((), f"more than {MAX_VALUES} values (YAML aliases expanding?)")]
         if isinstance(value, dict):
             stack.extend((where + (k,), v) for k, v in reversed(list(value.items())))
         elif isinstance(value, (list, tuple)):
@@ -115,7 +115,8 @@ def bad_numbers(data, loc: tuple = ()) -> list[tuple[tuple, str]]:
 
 
 def _kind(value) -> str:
-    return {list: "a list", str: "a string", bool: "a boolean"}.get(type(value), f"a {type(value).__name__}")
+    return {list: "a list", str: "a string", bool: "a boolean", int: "a number", float: "a number"}.get(
+        type(value), f"a {type(value).__name__}")
 
 
 def _short(path: Path) -> str:

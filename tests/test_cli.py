@@ -66,7 +66,8 @@ def test_validate_ok_names_what_the_file_is_for(capsys):
 
 # Each passes load() and fails in build(): validate must find it, and run refuse it the same way.
 BUILD_ERRORS = {
-    "topology names UAV 4 of 3": ({"topology.edges": [[1, 2], [2, 3], [3, 4]]}, "topology.edges", "UAV 4"),
+    "4 UAVs, no topology": ({"topology": None, "uavs": PAPER["uavs"] + PAPER["uavs"][:1]}, "topology",
+                            "required for 4 UAVs"),
     "gain per UAV for 2 of 3": ({"controller.gains.k21": [[5.0], [10.0]]}, "controller.gains", "k21"),
     "empty band": ({"uavs.0.bands.roll_deg": {"abs": "1 - t"}}, "uavs[0].bands.roll_deg", "empty at t = 1"),
     "reference leaves band": ({"uavs.1.bands.speed_mps": {"lower": 0.0, "upper": 30.0}},
@@ -75,8 +76,8 @@ BUILD_ERRORS = {
     "loop gain": ({"controller.gains.beta2": 2.0, "controller.band_mapping": "agent"}, "controller",
                   "neighbour loop gain"),
     "rbf widths": ({"controller.rbf_speed.widths": [20.0, 0.2]}, "controller.rbf_speed", "widths"),
-    "switch for UAV 5": ({"controller.switches": [{"t_s": 1.0, "uav": 5, "gain": "k11", "value": 1.0}]},
-                         "controller.switches", "team has 3"),
+    "switch value shape": ({"controller.switches": [{"t_s": 1.0, "uav": 2, "gain": "k11", "value": [1.0, 2.0]}]},
+                           "controller.switches", "gain k11"),
     "disturbance rows": ({"disturbances.d_v_mps2": [[0, 0, 0]] * 4}, "disturbances", "4"),
     "disturbance overflows": ({"disturbances.d_v_mps2": ["exp(1000*t)", 0, 0]}, "disturbances",
                               "not finite"),
@@ -102,10 +103,12 @@ def test_validate_finds_what_run_would_refuse(tmp_path, case, capsys):
 
 def test_every_problem_is_reported_each_on_its_line(tmp_path, capsys):
     path = variant(tmp_path, {"uavs.0.bands.roll_deg": {"abs": "1 - t"}, "controller.gains.k21": [[5.0]],
-                              "topology.edges": [[1, 2], [2, 3], [3, 4]], "disturbances.d_v_mps2": [[0, 0, 0]] * 4})
+                              "uavs.1.bands.speed_mps": {"lower": 0.0, "upper": 30.0},
+                              "disturbances.d_v_mps2": [[0, 0, 0]] * 4})
     assert main(["validate", str(path)]) == 2
     fields = [line.split(": ")[3] for line in errors(capsys)]
-    assert fields == ["uavs[0].bands.roll_deg", "topology.edges", "disturbances.d_v_mps2", "controller.gains"]
+    assert fields == ["uavs[0].bands.roll_deg", "uavs[1].bands.speed_mps", "disturbances.d_v_mps2",
+                      "controller.gains"]
 
 
 def test_load_errors_all_reported_with_the_unknown_key_and_a_suggestion(tmp_path, capsys):

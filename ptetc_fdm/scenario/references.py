@@ -56,6 +56,9 @@ class FirstOrderLag:
     """
 
     def __init__(self, x0: float, segments: Sequence[Sequence[float]] = (), name: str = ""):
+        if isinstance(segments, (str, bytes, Mapping)) or not isinstance(segments, Sequence):
+            raise ReferenceSpecError(f"segments must be a list of [t_start_s, target, tau_s], got {segments!r}",
+                                     name)
         rows = []
         for i, seg in enumerate(segments):
             if isinstance(seg, (str, bytes)) or not isinstance(seg, Sequence) or len(seg) != 3:

@@ -13,7 +13,8 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, Strict, ValidationError, field_validator
+from pydantic import (BaseModel, ConfigDict, Field, PrivateAttr, Strict, ValidationError, field_validator,
+                      model_validator)
 
 from ptetc_fdm.aircraft.params import find_aircraft
 from ptetc_fdm.errors import ConfigError, raise_all
@@ -254,16 +255,18 @@ class GainsSpec(_Strict):
     chi_w3: GainValue = Field(default=0.5, description="leakage of g_hat (63), power term (paper: 0.5)")
 
 
-GainName = Literal["beta1", "beta2", "beta3", "beta4", "k11", "k12", "gamma_v", "chi_v", "k21", "k22",
-                   "k31", "k32", "gamma_w", "chi_w1", "eta_w", "chi_w2", "chi_w3"]
+#: The gains that may switch in time (the error bands are built from the first betas).
+SwitchableGain = Literal["k11", "k12", "gamma_v", "chi_v", "k21", "k22", "k31", "k32", "gamma_w", "chi_w1",
+                         "eta_w", "chi_w2", "chi_w3"]
 
 
 class GainSwitch(_Strict):
     """From t > t_s on, gain ``gain`` of UAV ``uav`` takes ``value``."""
 
     t_s: Real = Field(ge=0.0, description="switch time, s")
-    uav: Count = Field(ge=1, description="UAV number (1-based)")
-    gain: GainName = Field(description="the gain that switches (beta1..beta4 may not)")
+    uav: Count = Field(ge=1, description="UAV number (1-based; at most the number of UAVs)")
+    gain: SwitchableGain = Field(description="the gain that switches (beta1..beta4 may not: the error bands "
+                                 "are built from them)")
     value: Real | list[Real] = Field(description="its new value for that UAV: a number, or [a, b, c] "
                                      "for a diagonal gain")
 
@@ -409,7 +412,7 @@ class Scenario(_Strict):
         if dt is None:                              # dt_s itself is wrong: said there
             return duration
         if dt > duration:
-            raise ValueError(f"dt_s = {dt:g} must not exceed duration_s")
+            raise ValueError(f"shorter than one step (dt_s = {dt:g})")
         if duration / dt > MAX_STEPS:
             raise ValueError(f"duration_s / dt_s = {duration / dt:.3g} steps, more than {MAX_STEPS:.0e}: "
                              "raise dt_s or shorten duration_s")
@@ -421,15 +424,16 @@ class Scenario(_Strict):
         if "dt_s" in info.data and "duration_s" in info.data:
             steps = int(round(info.data["duration_s"] / info.data["dt_s"]))
             if every > steps:
-                raise ValueError(f"{every} is larger than the {steps} steps of the run "
-                                 "(nothing after t = 0 would be logged)")
+                raise ValueError(f"larger than the {steps} steps of the run (nothing after t = 0 "
+                                 "would be logged)")
         return every
 
     @field_validator("topology")
     @classmethod
-    def _topology(cls, spec):
+    def _topology(cls, spec, info):
         from ptetc_fdm.scenario.topology import Topology
-        return None if spec is None else _check_spec(Topology.from_data, spec)
+        uavs = info.data.get("uavs")                # checked against the UAV count when that is known
+        return None if spec is None else _check_spec(Topology.from_data, spec, len(uavs) if uavs else None)
 
     def graph(self):
         """The communication graph (the project default when the file gives none)."""
@@ -451,6 +455,14 @@ class Scenario(_Strict):
             return Disturbances.from_data(self.disturbances.d_v_mps2, self.disturbances.d_w_radps2, self.n_uav)
         except ValueError as err:
             raise disturbance_error(self.source, err) from None
+
+    @model_validator(mode="after")
+    def _switched_uavs_exist(self):
+        for i, sw in enumerate(self.controller.switches if self.controller else ()):
+            if sw.uav > self.n_uav:
+                raise ValueError(f"controller.switches[{i}].uav: UAV {sw.uav} does not exist "
+                                 f"(there are {self.n_uav})")
+        return self
 
     @property
     def n_uav(self) -> int:
@@ -554,7 +566,10 @@ def load(path: str | Path) -> Scenario:
 def _validate(raw: dict, source: str) -> Scenario:
     """Scenario from raw data; every problem found (bad numbers, then pydantic's) in one ConfigErrors."""
     problems = {}                                   # field -> reason, in the order found
-    for loc, reason in bad_numbers(raw):
+    numbers = bad_numbers(raw)
+    if numbers and numbers[0][0] == ():             # too big to look at: nothing else is said
+        raise ConfigError(source, "", numbers[0][1])
+    for loc, reason in numbers:
         problems.setdefault(_field_path(loc), reason)
     try:
         scenario = Scenario.model_validate(raw)
@@ -565,7 +580,10 @@ def _validate(raw: dict, source: str) -> Scenario:
             if err["type"] == "too_short" and any(
                     e["loc"][:len(err["loc"])] == err["loc"] and e is not err for e in errors):
                 continue
-            problems.setdefault(_field_path(err["loc"]), _reason(err))
+            field, reason = _field_path(err["loc"]), _reason(err)
+            if not err["loc"] and ": " in reason:   # a check of the whole scenario names its field
+                field, reason = reason.split(": ", 1)
+            problems.setdefault(field, reason)
     if problems:
         raise_all(ConfigError(source, field, reason) for field, reason in problems.items())
     scenario._source = source

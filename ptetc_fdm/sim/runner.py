@@ -104,9 +104,12 @@ def sample_references(scenario: Scenario, grid: np.ndarray) -> P.ReferenceSample
     ref = scenario.reference
     try:
         v, vdot = SpeedReference.from_signal(signal(ref.speed_mps, "speed_mps")).sample(grid)
+    except ValueError as err:
+        raise ConfigError(scenario.source, "reference.speed_mps", getattr(err, "reason", str(err))) from None
+    try:
         att, attdot = AttitudeReference(**ref.attitude_deg, scale=DEG).sample(grid)
     except ValueError as err:
-        raise _config_error(scenario, "reference", err) from None
+        raise ConfigError(scenario.source, "reference.attitude_deg", getattr(err, "reason", str(err))) from None
     return P.ReferenceSamples(v, vdot, att, attdot)
 
 

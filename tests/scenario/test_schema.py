@@ -99,6 +99,12 @@ LOAD_ERRORS = {
     "nan in an expression list": ("name: t", "name: t\ndisturbances: {d_v_mps2: [.nan, 0, 0]}",
                                   "disturbances.d_v_mps2[0]", "not a finite number"),
     "duplicate key": ("name: t", "name: t\nname: u", "", "key 'name' given twice"),
+    "switch of a beta": ("name: t", "name: t\ncontroller: {switches: [{t_s: 1, uav: 1, gain: beta2, value: 1}]}",
+                         "controller.switches[0].gain", "'k11'"),
+    "switch of UAV 2 of 1": ("name: t", "name: t\ncontroller: {switches: [{t_s: 1, uav: 2, gain: k11, value: 1}]}",
+                             "controller.switches[0].uav", "UAV 2 does not exist (there are 1)"),
+    "topology for 2 UAVs of 1": ("name: t", "name: t\ntopology: {edges: [[1, 2]], leader: [1]}", "topology",
+                                 "UAV 2 does not exist (there are 1)"),
 }
 
 
@@ -121,7 +127,7 @@ FILE_ERRORS = {
     "empty": (b"", "the scenario file is empty"),
     "only a comment": (b"# nothing\n", "the scenario file is empty"),
     "a list": (b"- 1\n- 2\n", "got a list"),
-    "a scalar": (b"42\n", "got a int"),
+    "a scalar": (b"42\n", "got a number"),
     "a string": (b"hello\n", "got a string"),
     "binary": (bytes(range(256)) * 4, "not a UTF-8 text file"),
     "latin-1": ("name: caf\u00e9\n".encode("latin-1"), "not a UTF-8 text file (byte 0xe9 at offset 9)"),
