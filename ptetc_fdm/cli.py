@@ -199,7 +199,7 @@ def _validate(args) -> int:
         raise ConfigError(scen.source, "controller", "neither a controller (for ptetc run) nor open_loop "
                                                      "(for ptetc crosscheck) is given")
     if scen.controller is not None:
-        runner.build(scen)
+        runner.build(scen, trigger=args.trigger, law=args.controller)
     else:
         load_params(coefficient_file(scen.aircraft), scen.rate_convention)
     uses = " and ".join(c for c, s in (("run", scen.controller), ("crosscheck", scen.open_loop)) if s)
@@ -307,8 +307,12 @@ def build_parser() -> argparse.ArgumentParser:
     _add_set(p)
     p.set_defaults(func=_compare)
 
-    p = sub.add_parser("validate", help="check a scenario file")
+    p = sub.add_parser("validate", help="check a scenario file: every check of run and crosscheck, no flight")
     p.add_argument("scenario")
+    p.add_argument("--trigger", choices=("periodic", "fixed", "relative"),
+                   help="check for this trigger, as `run --trigger` (default: the scenario's)")
+    p.add_argument("--controller", choices=("ptetc", "baseline"),
+                   help="check for this law, as `run --controller` (default: the scenario's)")
     _aircraft_dir_option(p)
     p.set_defaults(func=_validate)
 

@@ -154,3 +154,24 @@ def test_leader_follower_refused_with_a_true_reason_and_fixes_that_fly(tmp_path,
     flies = variant(tmp_path, {"topology.edges": edges, "controller.band_mapping": "agent",
                                "controller.neighbour": "none"}, base=LEADER_FOLLOWER, name="none.yaml")
     assert main(["run", str(flies), "--out", str(tmp_path / "none"), "--quiet"]) == 0
+
+
+def test_validate_checks_for_the_trigger_run_would_use(tmp_path, capsys):
+    # beta2 = 2, agent mapping, the line: loop gain 0.73 with a1 = 0 (fixed), 1.6 x 0.73 = 1.17 (relative).
+    path = variant(tmp_path, {"controller.gains.beta2": 2.0, "controller.band_mapping": "agent",
+                              "triggers.kind": "fixed", "duration_s": 1.0})
+    assert main(["validate", str(path)]) == 0
+    capsys.readouterr()
+    assert main(["validate", str(path), "--trigger", "relative"]) == 2
+    assert "neighbour loop gain" in errors(capsys)[0]
+    assert main(["run", str(path), "--trigger", "relative", "--out", str(tmp_path / "r"), "--quiet"]) == 2
+    assert not (tmp_path / "r").exists()
+
+
+def test_crosscheck_without_open_loop_is_refused_before_anything_is_written(tmp_path, capsys):
+    out = tmp_path / "cc"
+    assert main(["crosscheck", "scenarios/paper.yaml", "--out", str(out), "--no-plots"]) == 2
+    (line,) = errors(capsys)
+    assert line == "ptetc: error: scenarios/paper.yaml: open_loop: ptetc crosscheck needs the open-loop inputs " \
+                   "both plants fly"
+    assert not out.exists()

@@ -104,7 +104,8 @@ def markdown() -> str:
         "(`ptetc run`) or open-loop inputs (`ptetc crosscheck`). `ptetc validate FILE` makes every check "
         "a run makes (the file, every field, the bands and the reference over the whole run, the graph, "
         "the gains, the neighbour loop gain, the aircraft's coefficient file) without flying, and prints "
-        "every problem found, one line each: `ptetc: error: FILE: FIELD: REASON` (exit status 2).",
+        "every problem found, one line each: `ptetc: error: FILE: FIELD: REASON` (exit status 2); "
+        "`--trigger` and `--controller` check for those of `ptetc run --trigger/--controller`.",
         "",
         "## A minimal scenario",
         "",
@@ -128,8 +129,8 @@ def markdown() -> str:
         "`\"5*exp(-t) + 5\"`. Their derivatives are exact. A lag is "
         "`{initial: x0, segments: [[t_start_s, target, tau_s], ...]}`.",
         f"- A file larger than {MAX_BYTES} bytes, not UTF-8, empty, or whose top level is not a mapping "
-        "is refused; `log_every` may not exceed the number of steps, nor duration_s / dt_s "
-        f"{schema.MAX_STEPS:.0e}.",
+        "is refused. The number of steps, duration_s / dt_s, may not exceed "
+        f"{schema.MAX_STEPS:.0e}, and `log_every` may not exceed the number of steps.",
         "",
         "## Editors: the JSON Schema",
         "",

@@ -33,7 +33,7 @@ def _paths(node, prefix=()):
     return out
 
 
-NUMBERS = st.sampled_from([0, -1, 1, 0.5, 3, 1e-9, -1e-9, 1e12 + 1, -1e13, 1e308, -1e308, math.nan,
+NUMBERS = st.sampled_from([0, -1, 1, 0.5, 3, 1e-6, -1e-9, 1e12 + 1, -1e13, 1e308, -1e308, math.nan,
                            math.inf, -math.inf, 10 ** 30, 2 ** 63])
 ATOMS = st.sampled_from(["t", "pi", "e", "1", "0", "-1", "1e308", "0.5", "1e-300"])
 EXPRESSIONS = st.recursive(
