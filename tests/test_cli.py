@@ -82,6 +82,7 @@ BUILD_ERRORS = {
     "disturbance overflows": ({"disturbances.d_v_mps2": ["exp(1000*t)", 0, 0]}, "disturbances",
                               "not finite"),
     "no controller, no open_loop": ({"controller": None}, "controller", "neither"),
+    "start outside band": ({"uavs.0.phi_deg": 10.0}, "uavs[0].phi_deg", "10 is outside its band (-5, 5) at t = 0"),
 }
 
 

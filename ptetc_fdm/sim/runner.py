@@ -114,12 +114,15 @@ def sample_references(scenario: Scenario, grid: np.ndarray) -> P.ReferenceSample
 
 
 def sample_bands(scenario: Scenario, grid: np.ndarray, refs: P.ReferenceSamples | None = None) -> P.StateBands:
-    """The true-state bands (K, N, 4) over (V, roll, pitch, yaw), SI; with ``refs``, each
-    band must also hold the reference (lo < x_d < hi). Raises every band's problem at once."""
+    """The true-state bands (K, N, 4) over (V, roll, pitch, yaw), SI. Raises every band's
+    problem at once; with ``refs``, each band must also hold the reference (lo < x_d < hi),
+    and with stop_on_band_exit the initial state (the run would stop at its first step)."""
     k, n = grid.shape[0], scenario.n_uav
     out = [np.empty((k, n, 4)) for _ in range(4)]
     problems = []
     for i, uav in enumerate(scenario.uavs):
+        starts = (("V_mps", uav.V_mps), ("phi_deg", uav.phi_deg), ("theta_deg", uav.theta_deg),
+                  ("psi_deg", uav.psi_deg))
         for j, band in enumerate(uav.bands.bands()):
             field = f"uavs[{i}].bands.{band.name}"
             try:
@@ -129,15 +132,22 @@ def sample_bands(scenario: Scenario, grid: np.ndarray, refs: P.ReferenceSamples 
                 continue
             for arr, val in zip(out, (lo, hi, lo_dot, hi_dot)):
                 arr[:, i, j] = val
+            scale = 1.0 if j == 0 else DEG              # bands in SI, the file in m/s and deg
+            (name, x0) = starts[j]
+            if scenario.stop_on_band_exit and k and not lo[0] < x0 * scale < hi[0]:
+                problems.append(ConfigError(
+                    scenario.source, f"uavs[{i}].{name}",
+                    f"{x0:g} is outside its band ({lo[0] / scale:g}, {hi[0] / scale:g}) at t = 0: the run "
+                    "would stop at its first step (stop_on_band_exit)"))
             if refs is not None:
                 x_d = refs.V_d if j == 0 else refs.att_d[:, j - 1]
                 outside = np.flatnonzero(~((lo < x_d) & (x_d < hi)))
                 if outside.size:
-                    m, scale = outside[0], 1.0 if j == 0 else 1.0 / DEG
+                    m = outside[0]
                     problems.append(ConfigError(
                         scenario.source, field,
-                        f"the reference {x_d[m] * scale:g} is outside the band ({lo[m] * scale:g}, "
-                        f"{hi[m] * scale:g}) at t = {grid[m]:g} s"))
+                        f"the reference {x_d[m] / scale:g} is outside the band ({lo[m] / scale:g}, "
+                        f"{hi[m] / scale:g}) at t = {grid[m]:g} s"))
     raise_all(problems)
     return P.StateBands(*out)
 
