@@ -203,7 +203,8 @@ def _validate(args) -> int:
     else:
         load_params(coefficient_file(scen.aircraft), scen.rate_convention)
     uses = " and ".join(c for c, s in (("run", scen.controller), ("crosscheck", scen.open_loop)) if s)
-    print(f"{args.scenario}: OK for {uses} ({scen.n_uav} UAVs, {scen.n_steps} steps of {scen.dt_s} s)")
+    uavs = f"{scen.n_uav} UAV" + ("s" if scen.n_uav != 1 else "")
+    print(f"{args.scenario}: OK for {uses} ({uavs}, {scen.n_steps} steps of {scen.dt_s} s)")
     return 0
 
 

@@ -21,8 +21,8 @@ from ptetc_fdm.errors import ConfigError, raise_all
 from ptetc_fdm.yamlfile import bad_numbers, read_mapping
 
 DEG = math.pi / 180.0
-#: A run of more steps is refused (duration_s / dt_s; beyond it step counts overflow memory
-#: long before time).
+#: A run of more steps (duration_s / dt_s) is refused: a guard against overflowing step
+#: counts (1 / 1e-300), far above what memory allows (that is estimated before a run).
 MAX_STEPS = 1_000_000_000
 
 # Numbers are numbers: a boolean or a quoted string is refused, not converted.
