@@ -13,10 +13,11 @@ import json
 import sys
 from pathlib import Path
 
+from ptetc_fdm.data import PROJECT_ROOT as ROOT
+from ptetc_fdm.data import data_path
 from ptetc_fdm.scenario import schema
 from ptetc_fdm.yamlfile import MAX_BYTES, MAX_MAGNITUDE
 
-ROOT = Path(__file__).resolve().parents[2]
 MARKDOWN = "scenario-reference.md"
 JSON_SCHEMA = "scenario.schema.json"
 
@@ -93,7 +94,7 @@ def markdown() -> str:
     """docs/scenario-reference.md."""
     js = schema.Scenario.model_json_schema()
     defs = js.get("$defs", {})
-    minimal = (ROOT / "scenarios" / "minimal.yaml").read_text()
+    minimal = data_path("scenarios/minimal.yaml").read_text()
     lines = [
         "# Scenario reference",
         "",

@@ -358,8 +358,9 @@ class Scenario(_Strict):
     name: str = Field(description="name of the scenario (default run directories are named after it)",
                       examples=["paper"])
     description: str = Field(default="", description="free text")
-    aircraft: str = Field(default="ptetc_uav", description="aircraft folder aircraft/<name>/ with "
-                          "coefficients.yaml (and <name>.xml for JSBSim)")
+    aircraft: str = Field(default="ptetc_uav", description="aircraft name: a folder <name>/ with "
+                          "coefficients.yaml (and <name>.xml for JSBSim), looked for in --aircraft-dir, "
+                          "PTETC_AIRCRAFT_PATH, the project's aircraft/ and the package data (docs/install.md)")
     rate_convention: Literal["per_rad_s", "nondimensional"] | None = Field(
         default=None, description="how the rate derivatives multiply the rates; null: the coefficient file's")
     plant: Literal["analytic", "jsbsim"] = Field(default="analytic", description="the plant flown "
