@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-#: At most this many problems of one input are reported (the rest are counted).
+#: At most this many lines report the problems of one input (the last counts those not shown).
 MAX_ERRORS = 20
 
 
@@ -47,9 +47,10 @@ class ConfigErrors(ConfigError):
         found = [e for err in errors for e in err.errors]
         if not found:
             raise ValueError("ConfigErrors needs at least one error")
-        shown = found[:MAX_ERRORS]
-        if len(found) > MAX_ERRORS:
-            shown.append(ConfigError(found[0].path, "", f"{len(found) - MAX_ERRORS} more problems not shown"))
+        shown = found
+        if len(found) > MAX_ERRORS:                 # the last line counts the rest
+            rest = len(found) - MAX_ERRORS + 1
+            shown = found[:MAX_ERRORS - 1] + [ConfigError(found[0].path, "", f"{rest} more problems not shown")]
         first = found[0]
         super().__init__(first.path, first.field, first.reason)
         self._errors = tuple(shown)

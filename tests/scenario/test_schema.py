@@ -192,3 +192,14 @@ def test_minimal_scenario_validates_and_flies(tmp_path, capsys):
     assert main(["run", str(path), "--plant", "analytic", "--out", str(out), "--quiet"]) == 0
     assert "violations 0" in capsys.readouterr().out
     assert (out / "summary.json").is_file()
+
+
+def test_at_most_twenty_lines(tmp_path):
+    uavs = "".join(f"  - {{V_mps: 20.0, phi_degg: {i}}}\n" for i in range(30))
+    with pytest.raises(ConfigError) as info:
+        scenario.load(write(tmp_path, GOOD.replace("uavs:\n  - {x_m: -20.0, y_m: -10.0, altitude_m: 100.0, "
+                                                   "V_mps: 20.0, theta_deg: 1.0}\n", "uavs:\n" + uavs)))
+    lines = str(info.value).splitlines()
+    assert len(lines) == 20 and len(info.value.errors) == 20
+    assert lines[0].endswith("uavs[0].phi_degg: unknown key (did you mean 'phi_deg'?)")
+    assert lines[-1] == f"{tmp_path / 's.yaml'}: 11 more problems not shown"

@@ -82,7 +82,7 @@ def test_validate_never_tracebacks(tmp_path, capsys, data):
     else:
         assert code == 2
         lines = err.splitlines()
-        assert 1 <= len(lines) <= 21, err
+        assert 1 <= len(lines) <= 20, err
         for line in lines:
             assert line.startswith(f"ptetc: error: {path}"), err
         assert "Traceback" not in err
