@@ -58,7 +58,7 @@ def test_the_installed_package_finds_its_data_from_anywhere(site, tmp_path):
     assert site / "ptetc_fdm" / "_data" / "scenarios" / "paper.yaml" in paths
     ok = ptetc(site, tmp_path, "validate", str(paths[paths.index(site / "ptetc_fdm" / "_data" / "scenarios"
                                                                  / "paper.yaml")]))
-    assert ok.returncode == 0 and ok.stdout.endswith("OK (3 UAVs, 40000 steps of 0.001 s)\n"), ok.stderr
+    assert ok.returncode == 0 and ok.stdout.endswith("OK for run (3 UAVs, 40000 steps of 0.001 s)\n"), ok.stderr
 
 
 def test_the_installed_package_searches_only_named_folders_and_its_data(site, tmp_path):
