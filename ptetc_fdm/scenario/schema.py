@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 import typing
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -24,6 +25,9 @@ DEG = math.pi / 180.0
 #: A run of more steps (duration_s / dt_s) is refused: a guard against overflowing step
 #: counts (1 / 1e-300), far above what memory allows (that is estimated before a run).
 MAX_STEPS = 1_000_000_000
+
+#: A scenario name: it becomes part of run directory names, so nothing a path could misread.
+_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]{0,99}")
 
 # Numbers are numbers: a boolean or a quoted string is refused, not converted.
 Real = Annotated[float, Strict()]
@@ -355,8 +359,8 @@ class Scenario(_Strict):
     inputs (`ptetc crosscheck`). SI units inside except where a field's name says otherwise
     (``_deg``). :meth:`with_changes` makes changed copies."""
 
-    name: str = Field(description="name of the scenario (default run directories are named after it)",
-                      examples=["paper"])
+    name: str = Field(description="name of the scenario, also of its default run directories: letters, "
+                      "digits, '_', '-', '.', not starting with '.', at most 100 characters", examples=["paper"])
     description: str = Field(default="", description="free text")
     aircraft: str = Field(default="ptetc_uav", description="aircraft name: a folder <name>/ with "
                           "coefficients.yaml (and <name>.xml for JSBSim), looked for in --aircraft-dir, "
@@ -396,6 +400,14 @@ class Scenario(_Strict):
     def source(self) -> str:
         """The file the scenario was read from ('<memory>' if none)."""
         return self._source
+
+    @field_validator("name")
+    @classmethod
+    def _file_name(cls, name: str) -> str:
+        if not _NAME.fullmatch(name):
+            raise ValueError("must be a file name (letters, digits, '_', '-', '.', not starting with '.', at most "
+                             "100 characters): it names the run directories")
+        return name
 
     @field_validator("aircraft")
     @classmethod

@@ -1,5 +1,6 @@
 """Scenario loading: a good file loads; every bad input gives one line naming file, field, reason."""
 
+import json
 import subprocess
 import sys
 import textwrap
@@ -203,3 +204,10 @@ def test_at_most_twenty_lines(tmp_path):
     assert len(lines) == 20 and len(info.value.errors) == 20
     assert lines[0].endswith("uavs[0].phi_degg: unknown key (did you mean 'phi_deg'?)")
     assert lines[-1] == f"{tmp_path / 's.yaml'}: 11 more problems not shown"
+
+
+@pytest.mark.parametrize("name", ["../escape", "a/b", "", "..", "/abs", "x\x00y", "." * 300, "~user", "a b", "n" * 101])
+def test_name_is_a_file_name(tmp_path, name):
+    with pytest.raises(ConfigError) as info:
+        scenario.load(write(tmp_path, GOOD.replace("name: t", "name: " + json.dumps(name))))
+    assert info.value.field == "name" and "it names the run directories" in info.value.reason
