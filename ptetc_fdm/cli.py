@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from ptetc_fdm.errors import ConfigError, SimulationStopped
+from ptetc_fdm.errors import ConfigError, SimulationStopped, raise_all
 
 
 def parse_settings(items) -> dict:
@@ -14,13 +14,15 @@ def parse_settings(items) -> dict:
     ('0.4' a number, 'baseline' a string, '[1, 2]' a list); the schema types it."""
     import yaml
 
+    from ptetc_fdm.yamlfile import read_value
+
     changes = {}
     for item in items or ():
         key, sep, text = item.partition("=")
         if not sep or not key.strip():
             raise ConfigError("--set", "", f"expected key=value, got {item!r}")
         try:
-            changes[key.strip()] = yaml.safe_load(text)
+            changes[key.strip()] = read_value(text)
         except yaml.YAMLError:
             raise ConfigError("--set", key.strip(), f"not a YAML value: {text!r}") from None
     return changes
@@ -37,7 +39,7 @@ def _scenario(args):
     try:
         return scen.with_changes(changes)
     except ConfigError as exc:
-        raise ConfigError(f"{exc.path} (with --set)", exc.field, exc.reason) from None
+        raise_all(ConfigError(f"{e.path} (with --set)", e.field, e.reason) for e in exc.errors)
 
 
 def _crosscheck(args) -> int:
@@ -194,7 +196,7 @@ def _validate(args) -> int:
     from ptetc_fdm.scenario import schema as sc
     from ptetc_fdm.sim import runner
 
-    scen = sc.load(args.scenario)
+    scen = _scenario(args)
     if scen.controller is None and scen.open_loop is None:
         raise ConfigError(scen.source, "controller", "neither a controller (for ptetc run) nor open_loop "
                                                      "(for ptetc crosscheck) is given")
@@ -314,6 +316,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="check for this trigger, as `run --trigger` (default: the scenario's)")
     p.add_argument("--controller", choices=("ptetc", "baseline"),
                    help="check for this law, as `run --controller` (default: the scenario's)")
+    _add_set(p)
     _aircraft_dir_option(p)
     p.set_defaults(func=_validate)
 

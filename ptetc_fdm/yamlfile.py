@@ -89,6 +89,12 @@ def read_mapping(path: Path | str, what: str) -> dict:
     return raw
 
 
+def read_value(text: str):
+    """One YAML value from a string (a command-line ``--set``), read as the files are:
+    ``1e-3`` is a number. Raises yaml.YAMLError."""
+    return yaml.load(text, Loader=_UniqueKeyLoader)
+
+
 def bad_numbers(data, loc: tuple = ()) -> list[tuple[tuple, str]]:
     """(location, reason) of every number in ``data`` (nested dicts and lists) that is
     not finite or larger in magnitude than MAX_MAGNITUDE; booleans are not numbers here.

@@ -176,3 +176,14 @@ def test_crosscheck_without_open_loop_is_refused_before_anything_is_written(tmp_
     assert line == "ptetc: error: scenarios/paper.yaml: open_loop: ptetc crosscheck needs the open-loop inputs " \
                    "both plants fly"
     assert not out.exists()
+
+
+def test_validate_takes_the_set_changes_of_run(tmp_path, capsys):
+    assert main(["validate", "scenarios/paper.yaml", "--set", "dt_s=1e-3", "--set", "duration_s=2"]) == 0
+    assert "2000 steps of 0.001 s" in capsys.readouterr().out
+    assert main(["validate", "scenarios/paper.yaml", "--set", "dt_s=true", "--set", "uavs.0.phi_degg=1"]) == 2
+    lines = errors(capsys)
+    assert lines == ["ptetc: error: scenarios/paper.yaml (with --set): dt_s: expected a number, got the boolean "
+                     "true (booleans are not numbers)",
+                     "ptetc: error: scenarios/paper.yaml (with --set): uavs[0].phi_degg: unknown key (did you "
+                     "mean 'phi_deg'?)"]
