@@ -120,9 +120,9 @@ def markdown() -> str:
         "",
         "- Units are in the field names (`_m`, `_mps`, `_deg`, `_s`, `_N`, ...); angles are written in "
         "degrees and used in radians.",
-        "- Numbers are numbers: `true`, `false` and quoted numbers are refused where a number is "
-        "expected; `1e-3` is a number. NaN, infinities and magnitudes above "
-        f"{MAX_MAGNITUDE:g} are refused anywhere in the file.",
+        "- Booleans are not numbers: `true` and `false` are refused where a number is expected (a count "
+        "such as `log_every` must also be written as an integer); `1e-3` and a quoted `'0.4'` are "
+        f"numbers. NaN, infinities and magnitudes above {MAX_MAGNITUDE:g} are refused anywhere in the file.",
         "- An unknown key is refused, naming it (with the closest allowed key when there is one). A key "
         "given twice in one mapping is refused.",
         "- Expressions in t (s), where a field says so: numbers, `t`, `pi`, `e`, `+ - * / ^`, and "

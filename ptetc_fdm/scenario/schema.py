@@ -14,12 +14,13 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import (BaseModel, ConfigDict, Field, PrivateAttr, Strict, ValidationError, field_validator,
-                      model_validator)
+from pydantic import (AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, Strict, ValidationError,
+                      field_validator, model_validator)
+from pydantic.json_schema import SkipJsonSchema
 
 from ptetc_fdm.aircraft.params import find_aircraft
 from ptetc_fdm.errors import ConfigError, raise_all
-from ptetc_fdm.yamlfile import bad_numbers, read_mapping
+from ptetc_fdm.yamlfile import MAX_MAGNITUDE, bad_numbers, read_mapping
 
 DEG = math.pi / 180.0
 #: A run of more steps (duration_s / dt_s) is refused: a guard against overflowing step
@@ -29,8 +30,28 @@ MAX_STEPS = 1_000_000_000
 #: A scenario name: it becomes part of run directory names, so nothing a path could misread.
 _NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]{0,99}")
 
-# Numbers are numbers: a boolean or a quoted string is refused, not converted.
-Real = Annotated[float, Strict()]
+def _number(value):
+    """A boolean is not a number (YAML's true would be 1.0); a string is one if it reads as a
+    number ('0.4' from a notebook or --set)."""
+    if isinstance(value, bool):
+        raise ValueError(f"expected a number, got the boolean {str(value).lower()} (booleans are not numbers)")
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            raise ValueError("Input should be a valid number") from None
+    return value
+
+
+def _bounded(value: float) -> float:
+    """Finite and at most MAX_MAGNITUDE: a number that overflows in products is refused."""
+    if not abs(value) <= MAX_MAGNITUDE:
+        raise ValueError(f"not a finite number of magnitude at most {MAX_MAGNITUDE:g} (got {value:g})")
+    return value
+
+
+Real = Annotated[float, BeforeValidator(_number), AfterValidator(_bounded)]
+# Counts are integers: 2.0, '2' and true are refused.
 Count = Annotated[int, Strict()]
 Flag = Annotated[bool, Strict()]
 #: A gain: one number for all UAVs, one per UAV, or per UAV and axis.
@@ -394,12 +415,7 @@ class Scenario(_Strict):
                                     "(false: count the violations)")
 
     #: Set by load(): where the file came from (for error messages); not a field of the file.
-    _source: str = PrivateAttr(default="<memory>")
-
-    @property
-    def source(self) -> str:
-        """The file the scenario was read from ('<memory>' if none)."""
-        return self._source
+    source: SkipJsonSchema[str] = Field(default="<memory>", exclude=True)
 
     @field_validator("name")
     @classmethod
@@ -579,6 +595,8 @@ def load(path: str | Path) -> Scenario:
 def _validate(raw: dict, source: str) -> Scenario:
     """Scenario from raw data; every problem found (bad numbers, then pydantic's) in one ConfigErrors."""
     problems = {}                                   # field -> reason, in the order found
+    if "source" in raw:                             # set by the loader, not by the file
+        problems["source"] = "unknown key (the loader sets it)"
     numbers = bad_numbers(raw)
     if numbers and numbers[0][0] == ():             # too big to look at: nothing else is said
         raise ConfigError(source, "", numbers[0][1])
@@ -599,8 +617,7 @@ def _validate(raw: dict, source: str) -> Scenario:
             problems.setdefault(field, reason)
     if problems:
         raise_all(ConfigError(source, field, reason) for field, reason in problems.items())
-    scenario._source = source
-    return scenario
+    return scenario.model_copy(update={"source": source})
 
 
 _UNION_TAGS = ("float", "int", "bool", "str", "none")
@@ -629,7 +646,8 @@ def _reason(err: dict) -> str:
     msg = err["msg"]
     if msg.startswith("Value error, "):
         msg = msg[len("Value error, "):]
-    if "input" in err and not isinstance(err["input"], (dict, list, tuple)):
+    if "input" in err and not isinstance(err["input"], (dict, list, tuple)) and "(got " not in msg \
+            and ", got " not in msg:
         shown = repr(err["input"])
         return f"{msg} (got {shown[:60]})"
     return msg

@@ -19,6 +19,8 @@ def test_reference_covers_every_field_with_a_meaning():
                                   if isinstance(m, type) and issubclass(m, schema._Strict)]
     for model in models:
         for name, field in model.model_fields.items():
+            if field.exclude:                       # Scenario.source: set by the loader
+                continue
             assert field.description, f"{model.__name__}.{name} has no description"
             assert f"| `{name}` |" in text, name
     assert "controller: {}" in text                  # the minimal scenario is shown

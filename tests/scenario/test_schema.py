@@ -93,7 +93,9 @@ LOAD_ERRORS = {
     "1e308": ("x_m: -20.0", "x_m: 1e308", "uavs[0].x_m", "magnitude above 1e+12"),
     "huge integer": ("x_m: -20.0", "x_m: " + "9" * 400, "uavs[0].x_m", "an integer of 400 digits"),
     "boolean step": ("dt_s: 0.001", "dt_s: true", "dt_s", "booleans are not numbers"),
-    "quoted number": ("dt_s: 0.001", "dt_s: '0.001'", "dt_s", "valid number"),
+    "quoted non-number": ("dt_s: 0.001", "dt_s: 'small'", "dt_s", "valid number (got 'small')"),
+    "quoted nan": ("dt_s: 0.001", "dt_s: 'nan'", "dt_s", "should be a finite number (got nan)"),
+    "quoted 1e308": ("x_m: -20.0", "x_m: '1e308'", "uavs[0].x_m", "magnitude at most 1e+12"),
     "float count": ("name: t", "name: t\nlog_every: 2.0", "log_every", "valid integer"),
     "log_every beyond steps": ("name: t", "name: t\nlog_every: 1001", "log_every", "larger than the 1000 steps"),
     "too many steps": ("dt_s: 0.001", "dt_s: 1.0e-300", "duration_s", "steps, more than"),
@@ -122,6 +124,9 @@ def test_bad_values_refused_at_load(tmp_path, case, capsys):
 def test_1e_numbers_are_numbers(tmp_path):
     s = scenario.load(write(tmp_path, GOOD.replace("dt_s: 0.001", "dt_s: 1e-3")))
     assert s.dt_s == 0.001
+    # a quoted number is a number (as '0.4' from a notebook or --set), typed by the schema
+    s = scenario.load(write(tmp_path, GOOD.replace("dt_s: 0.001", "dt_s: '0.002'")))
+    assert s.dt_s == 0.002 and isinstance(s.dt_s, float)
 
 
 FILE_ERRORS = {
