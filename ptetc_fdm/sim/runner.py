@@ -134,7 +134,8 @@ def sample_bands(scenario: Scenario, grid: np.ndarray, refs: P.ReferenceSamples 
                 arr[:, i, j] = val
             scale = 1.0 if j == 0 else DEG              # bands in SI, the file in m/s and deg
             (name, x0) = starts[j]
-            if scenario.stop_on_band_exit and k and not lo[0] < x0 * scale < hi[0]:
+            # (only the block that starts the run: a run samples its bands block by block)
+            if scenario.stop_on_band_exit and k and grid[0] == 0.0 and not lo[0] < x0 * scale < hi[0]:
                 problems.append(ConfigError(
                     scenario.source, f"uavs[{i}].{name}",
                     f"{x0:g} is outside its band ({lo[0] / scale:g}, {hi[0] / scale:g}) at t = 0: the run "
@@ -170,7 +171,11 @@ class RunInputs:
 
     def __init__(self, scenario: Scenario, grid: np.ndarray):
         self.scenario, self.grid = scenario, grid
-        self.model = scenario.disturbance_model()
+        self.model = self.model_error = None
+        try:
+            self.model = scenario.disturbance_model()
+        except ConfigError as err:           # said with the other problems of a block
+            self.model_error = err
 
     def __call__(self, k0: int, k1: int):
         grid = self.grid[k0:k1]
@@ -182,6 +187,8 @@ class RunInputs:
         return dist, bands, refs
 
     def _disturbances(self, grid: np.ndarray) -> tuple:
+        if self.model_error is not None:
+            raise self.model_error
         try:
             return self.model.sample(grid)
         except ValueError as err:
@@ -246,9 +253,8 @@ def build(scenario: Scenario, plant: str | None = None, trigger: str | None = No
     grid = np.arange(scenario.n_steps) * scenario.dt_s
     problems = []
     params = _attempt(problems, load_params, coefficient_file(scenario.aircraft), scenario.rate_convention)
-    inputs = _attempt(problems, RunInputs, scenario, grid)
-    first = _attempt(problems, inputs, 0, min(grid.shape[0], BLOCK_STEPS)) if inputs is not None else None
-    _, bands, refs = first or (None, None, None)                        # the first block
+    inputs = RunInputs(scenario, grid)
+    _, bands, refs = _attempt(problems, inputs, 0, min(grid.shape[0], BLOCK_STEPS)) or (None,) * 3  # block 1
     top = _attempt(problems, scenario.graph)
     thrust_tr, surf_tr = triggers(scenario, trigger)
     if spec.law == "baseline":           # (it takes the references of the whole run)
