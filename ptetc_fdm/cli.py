@@ -193,14 +193,14 @@ def _compare(args) -> int:
 def _validate(args) -> int:
     """Every check `run` (controller) and `crosscheck` (open_loop) make, without flying."""
     from ptetc_fdm.aircraft.params import coefficient_file, load_params
-    from ptetc_fdm.scenario import schema as sc
-    from ptetc_fdm.sim import runner
+    from ptetc_fdm.sim import resources, runner
 
     scen = _scenario(args)
     if scen.controller is None and scen.open_loop is None:
         raise ConfigError(scen.source, "controller", "neither a controller (for ptetc run) nor open_loop "
                                                      "(for ptetc crosscheck) is given")
     if scen.controller is not None:
+        resources.check_log_size(scen, resources.max_log_bytes(args.max_log_size))
         runner.build(scen, trigger=args.trigger, law=args.controller)
     else:
         load_params(coefficient_file(scen.aircraft), scen.rate_convention)
@@ -316,6 +316,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="check for this trigger, as `run --trigger` (default: the scenario's)")
     p.add_argument("--controller", choices=("ptetc", "baseline"),
                    help="check for this law, as `run --controller` (default: the scenario's)")
+    p.add_argument("--max-log-size", metavar="SIZE", help="as for run: refuse a log.csv larger than this")
     _add_set(p)
     _aircraft_dir_option(p)
     p.set_defaults(func=_validate)

@@ -187,3 +187,12 @@ def test_validate_takes_the_set_changes_of_run(tmp_path, capsys):
                      "true (booleans are not numbers)",
                      "ptetc: error: scenarios/paper.yaml (with --set): uavs[0].phi_degg: unknown key (did you "
                      "mean 'phi_deg'?)"]
+
+
+def test_validate_refuses_a_run_too_large_as_run_does(tmp_path, capsys):
+    path = variant(tmp_path, {"duration_s": 3600.0})
+    assert main(["validate", str(path)]) == 2
+    (line,) = errors(capsys)
+    assert "log_every" in line and "duration_s" in line
+    assert main(["run", str(path), "--out", str(tmp_path / "r"), "--quiet"]) == 2
+    assert errors(capsys) == [line] and not (tmp_path / "r").exists()
