@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from ptetc_fdm.errors import ConfigError, SimulationStopped
+from ptetc_fdm.errors import ConfigError, SimulationStopped, raise_all
 
 
 def parse_settings(items) -> dict:
@@ -14,13 +14,15 @@ def parse_settings(items) -> dict:
     ('0.4' a number, 'baseline' a string, '[1, 2]' a list); the schema types it."""
     import yaml
 
+    from ptetc_fdm.yamlfile import read_value
+
     changes = {}
     for item in items or ():
         key, sep, text = item.partition("=")
         if not sep or not key.strip():
             raise ConfigError("--set", "", f"expected key=value, got {item!r}")
         try:
-            changes[key.strip()] = yaml.safe_load(text)
+            changes[key.strip()] = read_value(text)
         except yaml.YAMLError:
             raise ConfigError("--set", key.strip(), f"not a YAML value: {text!r}") from None
     return changes
@@ -37,13 +39,15 @@ def _scenario(args):
     try:
         return scen.with_changes(changes)
     except ConfigError as exc:
-        raise ConfigError(f"{exc.path} (with --set)", exc.field, exc.reason) from None
+        raise_all(ConfigError(f"{e.path} (with --set)", e.field, e.reason) for e in exc.errors)
 
 
 def _crosscheck(args) -> int:
     from ptetc_fdm.studies.crosscheck import crosscheck, failure_line, format_table
 
     scen = _scenario(args)
+    if scen.open_loop is None:
+        raise ConfigError(scen.source, "open_loop", "ptetc crosscheck needs the open-loop inputs both plants fly")
     out = Path(args.out) if args.out else Path("runs") / f"{scen.name}-crosscheck"
     if args.attribute:
         from ptetc_fdm.studies.crosscheck import attribute, format_attribution
@@ -197,9 +201,22 @@ def _compare(args) -> int:
 
 
 def _validate(args) -> int:
-    from ptetc_fdm.scenario import schema as sc
-    scen = sc.load(args.scenario)
-    print(f"{args.scenario}: OK ({scen.n_uav} UAVs, {scen.n_steps} steps of {scen.dt_s} s)")
+    """Every check `run` (controller) and `crosscheck` (open_loop) make, without flying."""
+    from ptetc_fdm.aircraft.params import coefficient_file, load_params
+    from ptetc_fdm.sim import resources, runner
+
+    scen = _scenario(args)
+    if scen.controller is None and scen.open_loop is None:
+        raise ConfigError(scen.source, "controller", "neither a controller (for ptetc run) nor open_loop "
+                                                     "(for ptetc crosscheck) is given")
+    if scen.controller is not None:
+        resources.check_log_size(scen, resources.max_log_bytes(args.max_log_size))
+        runner.build(scen, trigger=args.trigger, law=args.controller)
+    else:
+        load_params(coefficient_file(scen.aircraft), scen.rate_convention)
+    uses = " and ".join(c for c, s in (("run", scen.controller), ("crosscheck", scen.open_loop)) if s)
+    uavs = f"{scen.n_uav} UAV" + ("s" if scen.n_uav != 1 else "")
+    print(f"{args.scenario}: OK for {uses} ({uavs}, {scen.n_steps} steps of {scen.dt_s} s)")
     return 0
 
 
@@ -220,8 +237,23 @@ def _add_set(p) -> None:
                         "uavs.1.V_mps) and a YAML value; repeatable")
 
 
+class UsageError(Exception):
+    """A bad command line: ``str()`` is the one line printed after 'ptetc: error: '."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with its errors as one line and a --help hint (no usage dump)."""
+
+    def error(self, message):
+        command = self.prog.split(" ", 1)[1] + ": " if " " in self.prog else ""
+        raise UsageError(f"{command}{message} (see {self.prog} --help)")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="ptetc", description=__doc__)
+    from ptetc_fdm import __version__
+
+    parser = _Parser(prog="ptetc", description=__doc__)
+    parser.add_argument("--version", action="version", version=f"ptetc {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("crosscheck", help="open-loop inputs through both plants, compared")
@@ -290,27 +322,49 @@ def build_parser() -> argparse.ArgumentParser:
     _add_set(p)
     p.set_defaults(func=_compare)
 
-    p = sub.add_parser("validate", help="check a scenario file")
+    p = sub.add_parser("validate", help="check a scenario file: every check of run and crosscheck, no flight")
     p.add_argument("scenario")
+    p.add_argument("--trigger", choices=("periodic", "fixed", "relative"),
+                   help="check for this trigger, as `run --trigger` (default: the scenario's)")
+    p.add_argument("--controller", choices=("ptetc", "baseline"),
+                   help="check for this law, as `run --controller` (default: the scenario's)")
+    p.add_argument("--max-log-size", metavar="SIZE", help="as for run: refuse a log.csv larger than this")
+    _add_set(p)
     _aircraft_dir_option(p)
     p.set_defaults(func=_validate)
 
     p = sub.add_parser("scenarios", help="list the scenario files shipped with the package")
     p.set_defaults(func=_scenarios)
+    parser.commands = sub.choices       # name -> subparser, for errors found after parsing
     return parser
+
+
+def _parse(argv: list[str] | None) -> argparse.Namespace:
+    """Parsed arguments; an unknown option is named with its subcommand (UsageError)."""
+    parser = build_parser()
+    args, extra = parser.parse_known_args(argv)
+    if extra:
+        what = "unknown option" if extra[0].startswith("-") else "unexpected argument"
+        parser.commands[args.command].error(f"{what} {extra[0]}")
+    return args
 
 
 def main(argv: list[str] | None = None) -> int:
     from ptetc_fdm.aircraft.params import searching
     from ptetc_fdm.jit import announce_compilation
 
-    args = build_parser().parse_args(argv)
+    try:
+        args = _parse(argv)
+    except UsageError as exc:
+        print(f"ptetc: error: {exc}", file=sys.stderr)
+        return 2
     announce_compilation()
     try:
         with searching(getattr(args, "aircraft_dir", [])):
             return args.func(args)
     except ConfigError as exc:
-        print(f"ptetc: error: {exc}", file=sys.stderr)
+        for err in exc.errors:
+            print(f"ptetc: error: {err}", file=sys.stderr)
         return 2
     except SimulationStopped as exc:
         print(f"ptetc: run stopped: {exc}", file=sys.stderr)
