@@ -29,6 +29,7 @@ from ptetc_fdm.scenario.schema import Scenario
 from ptetc_fdm.sim import runner
 from ptetc_fdm.sim.loop import ArrayRecorder
 from ptetc_fdm.sim.record import read_back, write_table_csv
+from ptetc_fdm.sim.rundir import RunDirectory
 
 #: Formats of a run directory's log and events tables.
 FORMATS = ("csv", "parquet")
@@ -164,8 +165,8 @@ def run(scenario: Scenario | runner.Setup, out: str | Path, plant: str | None = 
     progress : bool
         A progress bar on a terminal.
     force : bool
-        Replace the run directory at ``out`` (CSV: :func:`ptetc_fdm.sim.runner.run`,
-        docs/runs.md; a used ``out`` is refused otherwise).
+        Replace the run directory at ``out`` (docs/runs.md; a used ``out`` is refused
+        otherwise).
 
     Returns
     -------
@@ -183,8 +184,9 @@ def run(scenario: Scenario | runner.Setup, out: str | Path, plant: str | None = 
     if format == "csv":
         return runner.run(setup, Path(out), progress=progress, force=force)
     require_pyarrow(Path(out) / "log.parquet")
-    result = _fly(setup, progress)
-    result.save(out, format=format)
+    with RunDirectory(out, force) as rd:     # the rules of runner.run: lock, refusals, rename
+        result = _fly(setup, progress)
+        result.save(rd.start(), format=format)
     if result.stop is not None:
         raise result.stop
     return result.summary

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import traceback
 from pathlib import Path
 
 from ptetc_fdm.errors import ConfigError, SimulationStopped, raise_all
@@ -132,7 +134,9 @@ def _analyze(args) -> int:
     if args.write:
         target = run_dir(path) / SUMMARY_FILE
         try:
-            target.write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n")
+            from ptetc_fdm.sim.record import open_for_writing     # never through a symlink
+            with open_for_writing(target, "w") as f:
+                f.write(json.dumps(summary, indent=2, allow_nan=False) + "\n")
         except OSError as exc:
             raise ConfigError(target, "", exc.strerror or type(exc).__name__) from None
         print(f"wrote {target}")
@@ -173,6 +177,8 @@ def _plot(args) -> int:
 def _compare(args) -> int:
     from ptetc_fdm.studies.compare import PLANTS, REPORT_FILE, compare, format_claims
 
+    if args.jobs < 1:
+        raise ConfigError("--jobs", "", f"must be a whole number >= 1, got {args.jobs}")
     scen = _scenario(args)
     if scen.controller is None:
         raise ConfigError(args.scenario, "controller", "a comparison needs a controller section")
@@ -372,6 +378,17 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("ptetc: interrupted; logs written so far are kept", file=sys.stderr)
         return 130
+    except BrokenPipeError:             # `ptetc analyze ... | head`: the reader left
+        sys.stderr.close()
+        return 141
+    except Exception as exc:            # a bug or an unforeseen fault: one line, never a traceback
+        if os.environ.get("PTETC_TRACEBACK"):
+            raise
+        where = traceback.extract_tb(exc.__traceback__)[-1]
+        print(f"ptetc: internal error: {type(exc).__name__}: {' '.join(str(exc).split())} "
+              f"(at {Path(where.filename).name}:{where.lineno}; PTETC_TRACEBACK=1 shows the traceback)",
+              file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

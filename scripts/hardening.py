@@ -222,7 +222,7 @@ def scenario_cases() -> list[Case]:
         "topology.leader": [[], [4], [0], None, [-1], "all"],
         "reference.speed_mps": [{"initial": -20.0}, {"initial": float("nan")}, "fast",
                                 {"initial": 20.0, "segments": [[0.0, 40.0, -1.0]]},
-                                {"initial": 20.0, "segments": [[0.0, 140.0, 1.0]]}],
+                                {"initial": 20.0, "segments": [[0.0, 140.0, 0.001]]}],
         "reference.attitude_deg": [{"roll": 90.0, "pitch": 0.0, "yaw": 0.0}, {"roll": "x"}],
         "disturbances.d_v_mps2": [["0.25*sin(t)"], ["a*t", "0", "0"], [float("nan"), 0, 0], "big"],
         "disturbances.d_w_radps2": [{9: ["0", "0", "0"]}, {2: ["0", "0"]}],
@@ -230,7 +230,7 @@ def scenario_cases() -> list[Case]:
         "triggers.thrust_N.a_rel": [-0.6, float("nan"), float("inf"), "x"],
         "triggers.surfaces_deg.a_abs": [-1.0, float("nan")],
         "controller.gains.k21": [[[5.0], [10.0]], [[5.0, 1.0], [10.0], [5.0]], "five", [[float("nan")], [10.0], [5.0]]],
-        "controller.gains.beta2": [1.0, -1.0, float("nan")],
+        "controller.gains.beta2": [30.0, -1.0, float("nan")],
         "controller.gains.k11": [0.0, -20.0, float("inf")],
         "controller.constants.mu": [0.0, 1.0, -0.13, float("nan")],
         "controller.constants.Tc_s": [0.0, -3.0, float("nan")],
@@ -255,9 +255,13 @@ def scenario_cases() -> list[Case]:
             cases.append(Case(cat, f"{path}: {v!r}"[:90], refused_scenario(mutate(s, path, v))))
     for name in ("../escape", "a/b", "", "..", "/abs", "x\0y", "." * 300, "~user"):
         cases.append(Case("scenario: name", f"name: {name!r}"[:90], named_run(mutate(s, "name", name))))
-    for path in ("dt_s", "duration_s", "uavs", "reference", "controller", "controller.gains",
-                 "controller.gains.k31", "controller.constants", "uavs.0.V_mps", "triggers"):
+    for path in ("dt_s", "duration_s", "uavs", "controller", "uavs.0.V_mps"):
         cases.append(Case("scenario: missing key", f"deleted {path}", refused_scenario(mutate(s, path, DELETE))))
+    # fields with documented defaults (docs/scenario-reference.md): the scenario stays valid
+    for path in ("reference", "controller.gains", "controller.gains.k31", "controller.constants",
+                 "triggers", "disturbances", "analysis", "topology"):
+        cases.append(Case("scenario: missing key", f"deleted {path} (has a default)",
+                          accepted_scenario(mutate(s, path, DELETE))))
     for path, new in (("dt_s", "dt"), ("controller", "controler"), ("controller.gains.k11", "k_11"),
                       ("uavs.0.V_mps", "V"), ("triggers.thrust_N", "thrust"), ("duration_s", "Duration_s")):
         cases.append(Case("scenario: unknown key", f"{path} -> {new}", refused_scenario(rename(s, path, new))))
@@ -377,31 +381,54 @@ def _complete_dir(out: Path, plant_log: bool = True) -> str:
     return "" if r.returncode == 0 else f"analyze --check exit {r.returncode}: {r.stderr.strip()[:120]}"
 
 
+def _wait_for_log(tmp: Path, min_bytes: int = 200_000, limit_s: float = 120.0) -> None:
+    """Until a partial run directory under tmp holds a log.csv of min_bytes (the run is flying)."""
+    end = time.monotonic() + limit_s
+    while time.monotonic() < end:
+        logs = list(tmp.glob(".*partial*/log.csv")) + list(tmp.glob("out/log.csv"))
+        if any(p.stat().st_size >= min_bytes for p in logs if p.exists()):
+            return
+        time.sleep(0.05)
+
+
+def _long_run(tmp: Path) -> Path:
+    """A scenario that flies for much longer than the case waits: 600 s, every 10th step logged."""
+    return write_yaml(tmp, {**short(PAPER, 600.0), "log_every": 10})
+
+
 def _signal_case(plant: str, sig: int, expect: tuple) -> Callable[[Path], Plan]:
     def setup(tmp: Path) -> Plan:
-        path = write_yaml(tmp, short(PAPER, 20.0))
+        path = _long_run(tmp)
         out = tmp / "out"
 
         def drive(proc):
-            time.sleep(6.0)                      # imports, compile cache load, some steps
+            _wait_for_log(tmp)
             proc.send_signal(sig)
+
+        def check(tmp):
+            meta = json.loads((out / "meta.json").read_text()) if (out / "meta.json").is_file() else {}
+            if meta.get("completed", True):
+                return "the run was not interrupted mid-flight"
+            return _complete_dir(out)
         return Plan([(["run", str(path), "--plant", plant, "--quiet", "--out", str(out)], expect)],
-                    check=lambda tmp: _complete_dir(out), drive=drive)
+                    check=check, drive=drive)
     return setup
 
 
 def _kill9_case(tmp: Path) -> Plan:
-    path = write_yaml(tmp, short(PAPER, 20.0))
+    path = _long_run(tmp)
     out = tmp / "out"
 
     def drive(proc):
-        time.sleep(6.0)
+        _wait_for_log(tmp)
         proc.kill()
 
     def check(tmp):
-        r = subprocess.run([sys.executable, "-m", "ptetc_fdm", "analyze", str(out)], capture_output=True, text=True)
+        partial = sorted(tmp.glob(".*partial*"))
+        target = partial[0] if partial else out
+        r = subprocess.run([sys.executable, "-m", "ptetc_fdm", "analyze", str(target)], capture_output=True, text=True)
         lines = [l for l in r.stderr.splitlines() if l.strip()]
-        if out.exists() and (out / "meta.json").exists():
+        if (out / "meta.json").exists():
             return "a killed run left a directory that looks finished"
         if r.returncode != 2 or len(lines) != 1 or "Traceback" in r.stderr:
             return f"analyze after kill -9: exit {r.returncode}, {len(lines)} stderr lines"
@@ -427,26 +454,19 @@ def _used_out(force: bool):
 
 
 def _concurrent(tmp: Path) -> Plan:
-    path = write_yaml(tmp, short(PAPER, 20.0))
+    path = _long_run(tmp)
     out = tmp / "out"
-    holder = {}
-
-    def drive(proc):
-        pass
-
-    def setup_second():
-        holder["p"] = subprocess.Popen([sys.executable, "-m", "ptetc_fdm", "run", str(path), "--plant", "analytic",
-                                        "--quiet", "--out", str(out)], stdout=subprocess.DEVNULL,
-                                       stderr=subprocess.PIPE, text=True)
-        time.sleep(4.0)
+    first = subprocess.Popen([sys.executable, "-m", "ptetc_fdm", "run", str(path), "--plant", "analytic",
+                              "--quiet", "--out", str(out)], stdout=subprocess.DEVNULL,
+                             stderr=subprocess.PIPE, text=True)
+    _wait_for_log(tmp, min_bytes=1000)
 
     def check(tmp):
-        p = holder["p"]
-        p.wait(timeout=TIMEOUT_S)
-        if p.returncode != 0:
-            return f"the first run ended with {p.returncode}: {p.stderr.read()[:100]}"
+        first.send_signal(signal.SIGINT)          # the first run, stopped cleanly, must be whole
+        first.wait(timeout=TIMEOUT_S)
+        if first.returncode != 130:
+            return f"the first run ended with {first.returncode}: {first.stderr.read()[:100]}"
         return _complete_dir(out)
-    setup_second()
     return Plan([(["run", str(path), "--plant", "analytic", "--quiet", "--out", str(out)], (2,))], check=check)
 
 

@@ -121,6 +121,10 @@ def test_parquet_holds_the_csv_values(short, analytic, tmp_path):
                  "--out", str(out), "--quiet"]) == 0
     assert main(["analyze", str(out), "--check"]) == 0
     assert main(["plot", str(out)]) == 0
+    # the run-directory rules of CSV runs (docs/runs.md): a used --out refused, --force replaces
+    again = ["run", str(short[0]), "--plant", "analytic", "--format", "parquet", "--out", str(out), "--quiet"]
+    assert main(again) == 2
+    assert main(again + ["--force"]) == 0 and not list(tmp_path.glob(".cli.*"))
 
 
 def test_parquet_without_pyarrow_is_one_line(short, tmp_path, monkeypatch, capsys):

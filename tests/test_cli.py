@@ -196,3 +196,27 @@ def test_validate_refuses_a_run_too_large_as_run_does(tmp_path, capsys):
     assert "log_every" in line and "duration_s" in line
     assert main(["run", str(path), "--out", str(tmp_path / "r"), "--quiet"]) == 2
     assert errors(capsys) == [line] and not (tmp_path / "r").exists()
+
+
+@pytest.mark.parametrize("jobs", ["0", "-3"])
+def test_compare_refuses_fewer_than_one_job(tmp_path, jobs, capsys):
+    assert main(["compare", "scenarios/paper.yaml", "--jobs", jobs, "--out", str(tmp_path / "c")]) == 2
+    assert errors(capsys) == [f"ptetc: error: --jobs: must be a whole number >= 1, got {jobs}"]
+    assert not (tmp_path / "c").exists()
+
+
+def test_an_unforeseen_error_is_one_line_not_a_traceback(monkeypatch, capsys):
+    """A bug (here: validate raising a RuntimeError) gives one line naming it, exit 1;
+    PTETC_TRACEBACK=1 lets the traceback through for a developer."""
+    import ptetc_fdm.cli as cli
+
+    def broken(args):
+        raise RuntimeError("plant exploded\nin two lines")
+    monkeypatch.setattr(cli, "_validate", broken)
+    monkeypatch.delenv("PTETC_TRACEBACK", raising=False)
+    assert main(["validate", "scenarios/paper.yaml"]) == 1
+    (line,) = capsys.readouterr().err.splitlines()
+    assert line.startswith("ptetc: internal error: RuntimeError: plant exploded in two lines (at test_cli.py:")
+    monkeypatch.setenv("PTETC_TRACEBACK", "1")
+    with pytest.raises(RuntimeError):
+        main(["validate", "scenarios/paper.yaml"])

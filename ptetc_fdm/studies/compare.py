@@ -109,7 +109,9 @@ def _reusable(d: Path, scen, spec: RunSpec, environment: str | None) -> bool:
     except ConfigError:
         return False
     env = "analytic" if spec.plant == "analytic" else (environment or scen.environment)
-    return (meta["scenario"] == scen.name and meta["duration_s"] == scen.duration_s
+    # an interrupted or failed run is not done (meta.json before 'status' existed: completed)
+    status = meta.get("status", "completed" if meta["completed"] else "stopped")
+    return (status in ("completed", "stopped") and meta["scenario"] == scen.name and meta["duration_s"] == scen.duration_s
             and meta["dt_s"] == scen.dt_s
             and (meta["plant"], meta["controller"], meta["trigger"], meta["environment"])
             == (spec.plant, spec.law, spec.trigger, env))

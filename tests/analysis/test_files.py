@@ -403,3 +403,20 @@ def test_a_cut_file_is_never_read_as_a_shorter_run(base_run, work, capsys, cut, 
     if cut and full[cut - 1:cut] != b"\n":
         line = full[:cut].count(b"\n") + 1
         assert f"line {line}: " in err and "truncated" in err
+
+
+def test_analyze_write_never_follows_a_symlink(base_run, tmp_path, capsys):
+    """analyze --write into a run whose summary.json is a symlink: one line, exit 2, the
+    file it points to untouched."""
+    run = tmp_path / "run"
+    run.mkdir()
+    for name, data in base_run.items():
+        if name != "summary.json":
+            (run / name).write_bytes(data)
+    victim = tmp_path / "victim.txt"
+    victim.write_text("precious\n")
+    (run / "summary.json").symlink_to(victim)
+    assert main(["analyze", str(run), "--write"]) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1 and err[0].startswith("ptetc: error: ") and "summary.json" in err[0]
+    assert victim.read_text() == "precious\n"

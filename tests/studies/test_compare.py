@@ -267,3 +267,21 @@ def test_resume_reruns_damaged_and_incomplete_directories(tmp_path, monkeypatch)
     assert runs["analytic-ptetc-fixed"]["status"] == "failed"
     assert "a JSON null where an object belongs" in runs["analytic-ptetc-fixed"]["message"]
     assert "recomputed from the logs" in runs["analytic-ptetc-relative"]["message"]
+
+
+def test_resume_reruns_an_interrupted_run(tmp_path, monkeypatch):
+    """--resume: a run whose meta.json says it was interrupted (Ctrl-C, SIGTERM) or failed is
+    not done; a stopped one (band exit) is."""
+    from ptetc_fdm.analysis import plots
+
+    monkeypatch.setattr(plots, "plot_run_dir", lambda run, out=None, data=None: [])
+    scen = short_scenario(tmp_path, "paper.yaml", 0.2)
+    out = tmp_path / "cmp"
+    C.run_all(scen, out, jobs=1, plants=("analytic",), progress=False)
+    for name, status in (("analytic-ptetc-periodic", "interrupted"), ("analytic-ptetc-fixed", "failed"),
+                         ("analytic-ptetc-relative", "stopped")):
+        meta_path = out / name / "meta.json"
+        meta = json.loads(meta_path.read_text())
+        meta_path.write_text(json.dumps({**meta, "status": status, "completed": False}))
+    res = C.run_all(scen, out, jobs=1, plants=("analytic",), progress=False, resume=True)
+    assert [("kept from an earlier run" in r["message"]) for r in res] == [False, False, True, True]
