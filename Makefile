@@ -2,6 +2,7 @@
 # make test:    the test suite
 # make results: every run the docs quote (runs/results/), then the generated regions of
 #               README.md and docs/*.md rewritten from them and docs/figures copied
+# make hardening: ~240 bad inputs and faults thrown at the ptetc command; docs/hardening.md
 # make lock:    re-resolve the dependencies and rewrite constraints.txt (the pinned versions)
 # Every install is pinned by constraints.txt (pip install -c).
 PYTHON ?= python3
@@ -10,7 +11,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 PIN := --constraint constraints.txt
 
-.PHONY: demo test results bench lock clean
+.PHONY: demo test results hardening bench lock clean
 
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
@@ -27,6 +28,9 @@ test: $(STAMP)
 
 results: $(STAMP)
 	nice $(BIN)/python -m ptetc_fdm.studies.results --out runs/results --figures docs/figures README.md docs/*.md
+
+hardening: $(STAMP)
+	$(BIN)/python scripts/hardening.py --out docs/hardening.md
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench.py
