@@ -207,7 +207,7 @@ def scenario_cases() -> list[Case]:
     cases = []
     values = {
         "dt_s": [0, -0.001, True, "abc", float("nan"), float("inf"), 1e308, None, [0.001], 1e-12],
-        "duration_s": [0, -1.0, float("nan"), float("inf"), "40", None, 1e308, 3600.0 * 24 * 365],
+        "duration_s": [0, -1.0, float("nan"), float("inf"), "forty", None, 1e308, 3600.0 * 24 * 365],
         "log_every": [0, -1, 1.5, "x", 10 ** 9, float("nan"), True],
         "uavs.0.V_mps": [0, -20.0, float("nan"), float("inf"), "fast", None, 1e308],
         "uavs.0.altitude_m": [float("nan"), -1e308, "high"],
@@ -294,6 +294,8 @@ def scenario_cases() -> list[Case]:
         cases.append(Case("scenario: crosscheck", f"{path}: {'deleted' if v is DELETE else repr(v)}",
                           refused_scenario(mutate(c, path, v), kind="crosscheck")))
     cases.append(Case("scenario: good", "the paper scenario, 0.05 s", accepted_scenario(s)))
+    cases.append(Case("scenario: good", "duration_s: '0.05' (a quoted number is that number)",
+                      accepted_scenario(mutate(s, "duration_s", "0.05"))))
     return cases
 
 
@@ -584,7 +586,8 @@ def run_case(case: Case) -> Outcome:
                 problem = problem or f"timed out after {TIMEOUT_S} s"
             exits.append(proc.returncode)
             lines = [l for l in err.splitlines() if l.strip()]
-            first = first or (lines[0] if lines else "")
+            first = first or (lines[0].replace(str(tmp), "<tmp>").replace(str(ROOT), "<repo>")
+                              if lines else "")
             if proc.returncode not in expect:
                 problem = problem or f"`{argv[0] if argv else ''}` exit {proc.returncode}, expected {expect}"
             if "Traceback" in err:
