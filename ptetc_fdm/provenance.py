@@ -10,12 +10,12 @@ import os
 import platform
 import subprocess
 from importlib import metadata
-from pathlib import Path
+from ptetc_fdm.data import PROJECT_ROOT
 
 #: Distributions whose version is recorded (the project's own first).
 DISTRIBUTIONS = ("ptetc-fdm", "jsbsim", "numpy", "numba", "llvmlite", "pandas")
 #: The checkout the package was imported from, if it is one (a wheel install is not).
-SOURCE_ROOT = Path(__file__).resolve().parents[1]
+SOURCE_ROOT = PROJECT_ROOT
 
 
 def _version(dist: str) -> str | None:

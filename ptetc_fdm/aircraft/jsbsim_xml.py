@@ -229,7 +229,7 @@ def render_aircraft_xml(params_or_table_path: AircraftParams | str | Path | None
     lines = [
         '<?xml version="1.0"?>',
         "<!--",
-        f"  GENERATED FILE: do not edit by hand. Written by ptetc_fdm.aircraft.jsbsim_xml from",
+        "  GENERATED FILE: do not edit by hand. Written by ptetc_fdm.aircraft.jsbsim_xml from",
         f"  {_source_label(src)} (rate_convention {conv}).",
         "  Regenerate with: python -m ptetc_fdm.aircraft.jsbsim_xml",
         "  Units: JSBSim native (ft, ft^2, slug ft^2, lbs), converted from the SI table",

@@ -15,7 +15,7 @@ import numpy as np
 
 from ptetc_fdm.aircraft.params import coefficient_file, load_params
 from ptetc_fdm.scenario.inputs import sample_open_loop
-from ptetc_fdm.plants import OBS_NAMES, Plant, make_plant
+from ptetc_fdm.plants import OBS_NAMES, Plant
 from ptetc_fdm.sim.record import TimeSeriesLog
 from ptetc_fdm.scenario.schema import Scenario
 
