@@ -32,6 +32,14 @@ from ptetc_fdm.studies.sweep import keys, spec as S, table
 from ptetc_fdm.studies.sweep.task import evaluate
 
 SWEEP_FILE, RECORDS, LOGS, ENGINE_FILE = "sweep.json", "records", "logs", "engine.csv"
+#: The LocalCluster's worker settings. A task holds the GIL for its whole run, and every
+#: wake-up of the worker's event loop takes it away: the statistical profiler (a stack
+#: sample every 10 ms) cost a member ~15 % of its CPU time; the tick and monitors are slowed
+#: from 20, 100 and 500 ms for the same reason (docs/sweeps.md, Throughput).
+WORKER_CONFIG = {"distributed.worker.profile.enabled": False,
+                 "distributed.admin.tick.interval": "1s",
+                 "distributed.worker.memory.monitor-interval": "1s",
+                 "distributed.admin.system-monitor.interval": "5s"}
 DONE = ("completed", "stopped")
 
 
@@ -82,7 +90,8 @@ def _client(workers: int | None, scheduler: str | None):
             raise ConfigError("--scheduler", "", f"cannot connect to {scheduler}: {exc}") from None
     # a worker's death fails its task at once (the engine retries it once, here and on any cluster);
     # the workers start with SIGINT ignored: Ctrl-C is the client's (it keeps what finished)
-    with dask.config.set({"distributed.scheduler.allowed-failures": 0}), _on_sigint(signal.SIG_IGN):
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0, **WORKER_CONFIG}), \
+            _on_sigint(signal.SIG_IGN):
         cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
                                host="127.0.0.1", dashboard_address=":0", silence_logs=logging.CRITICAL)
     return Client(cluster), cluster

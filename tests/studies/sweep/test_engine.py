@@ -66,6 +66,19 @@ def test_a_local_cluster_flies_every_member_and_records_stops(local_sweep):
     assert pd.read_csv(out / "members.csv").shape == table.shape
 
 
+def test_the_local_workers_run_without_the_profiler_and_with_slow_monitors():
+    """engine.WORKER_CONFIG reaches the worker processes (the profiler took ~15 % of a member)."""
+    import dask
+
+    client, cluster = engine._client(2, None)
+    try:
+        seen = client.run(lambda: {k: dask.config.get(k) for k in engine.WORKER_CONFIG})
+    finally:
+        client.close()
+        cluster.close()
+    assert len(seen) == 2 and all(v == engine.WORKER_CONFIG for v in seen.values())
+
+
 def test_a_second_run_recomputes_nothing(local_sweep):
     path, out, _ = local_sweep
     before = (out / "members.csv").read_bytes()
