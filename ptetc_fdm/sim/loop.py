@@ -134,9 +134,17 @@ class ArrayRecorder:
         self.t = np.full(n_steps, np.nan)
         # One float buffer (K, N, W) and one bool buffer (K, N, 2) with the arrays as views
         # (what the compiled loop writes; the layout is _recorder_columns).
-        cols = _recorder_columns(n_signals)
-        self._f = np.full((n_steps, n_uav, cols[-1]), np.nan)
+        self._f = np.full((n_steps, n_uav, _recorder_columns(n_signals)[-1]), np.nan)
         self._b = np.zeros((n_steps, n_uav, 2), dtype=bool)
+        #: With actuators: the plant's actuator positions at each step's time (K, N, 4), else None.
+        self.applied = np.full((n_steps, n_uav, 4), np.nan) if applied else None
+        #: Arrays of the effects that are on (sensors, network), (K, N, ...) each: written
+        #: by the loop in Python, logged in columns of their own (:meth:`add_extra`).
+        self.extra = {}
+        self._views()
+
+    def _views(self) -> None:
+        cols = _recorder_columns(self._f.shape[2] - _recorder_columns(0)[-1])
         f = self._f
         self.obs = f[:, :, cols[0]:cols[1]]
         self.thrust_cmd = f[:, :, cols[1]]
@@ -150,11 +158,6 @@ class ArrayRecorder:
         self.band_hi = f[:, :, cols[9]:cols[10]]
         self.fired_thrust = self._b[:, :, 0]
         self.fired_surf = self._b[:, :, 1]
-        #: With actuators: the plant's actuator positions at each step's time (K, N, 4), else None.
-        self.applied = np.full((n_steps, n_uav, 4), np.nan) if applied else None
-        #: Arrays of the effects that are on (sensors, network), (K, N, ...) each: written
-        #: by the loop in Python, logged in columns of their own (:meth:`add_extra`).
-        self.extra = {}
 
     def add_extra(self, name: str, width: int, dtype=float) -> np.ndarray:
         """An extra array (K, N, width) named ``name`` (NaN or 0 until written)."""
@@ -162,17 +165,23 @@ class ArrayRecorder:
         self.extra[name] = np.full((k, n, width), np.nan) if dtype is float else np.zeros((k, n, width), dtype)
         return self.extra[name]
 
-    def copy_rows(self) -> "ArrayRecorder":
-        """A recorder holding a copy of the filled rows (the same steps), for another
-        thread to read while this one is filled again."""
-        m = self.rows
-        out = ArrayRecorder(m, self._f.shape[1], self.signals.shape[2], applied=self.applied is not None)
-        out.t[:], out._f[:], out._b[:] = self.t[:m], self._f[:m], self._b[:m]
+    def buffers(self) -> dict:
+        """Every array it holds by name, K rows each (what :meth:`over` takes)."""
+        out = {"t": self.t, "f": self._f, "b": self._b, **{f"extra.{k}": a for k, a in self.extra.items()}}
         if self.applied is not None:
-            out.applied[:] = self.applied[:m]
-        out.extra = {name: a[:m].copy() for name, a in self.extra.items()}
-        out.start, out.n = self.start, self.n
+            out["applied"] = self.applied
         return out
+
+    @classmethod
+    def over(cls, buffers: dict, start: int, n: int) -> "ArrayRecorder":
+        """A recorder whose arrays are ``buffers`` (named as :meth:`buffers` names them,
+        not copied), its rows steps start, start + 1, ..., n - 1."""
+        rec = cls.__new__(cls)
+        rec.n, rec.start, rec.on_full = n, start, None
+        rec.t, rec._f, rec._b, rec.applied = buffers["t"], buffers["f"], buffers["b"], buffers.get("applied")
+        rec.extra = {k[len("extra."):]: a for k, a in buffers.items() if k.startswith("extra.")}
+        rec._views()
+        return rec
 
     @property
     def rows(self) -> int:

@@ -475,57 +475,6 @@ def open_for_writing(path: Path, mode: str = "wb"):
     return os.fdopen(fd, mode)
 
 
-class StreamingTableCSV:
-    """:func:`write_table_csv` for a table that is still being filled: blocks of rows,
-    handed over in order by :meth:`write`, are formatted and written on one background
-    thread (the formatter releases the GIL), so writing overlaps the run that fills the
-    table. The bytes are those of write_table_csv on the whole table.
-
-    Use as a context manager; leaving it (normally or by an exception) writes every
-    block handed over and closes the file, and re-raises a writer error if there was one.
-    """
-
-    def __init__(self, path: Path, header, int_columns=(), keep=()):
-        Path(path).parent.mkdir(parents=True, exist_ok=True)
-        self._file = open_for_writing(path)
-        self._file.write((",".join(header) + "\n").encode("latin1"))
-        self._int_columns = tuple(int_columns)
-        self._keep = tuple(keep)
-        #: Per block written, its columns ``keep`` as the file gives them back (read_back).
-        self.kept: list[np.ndarray] = []
-        self._pool = ThreadPoolExecutor(max_workers=1)
-        self._pending = deque()
-
-    def write(self, make_rows) -> None:
-        """Queue the next block: ``make_rows()`` (called on the writer thread) returns its
-        rows as a float table."""
-        self._pending.append(self._pool.submit(self._write_block, make_rows))
-        while self._pending and self._pending[0].done():
-            self._pending.popleft().result()        # a writer error surfaces early
-
-    def _write_block(self, make_rows) -> None:
-        table = make_rows()
-        kept = np.empty((len(table), len(self._keep)))
-        for chunk in format_table(table, self._int_columns, threads=1, keep=self._keep, kept=kept):
-            self._file.write(chunk)
-        if self._keep:
-            self.kept.append(kept)
-
-    def close(self) -> None:
-        try:
-            self._pool.shutdown(wait=True)
-            while self._pending:
-                self._pending.popleft().result()
-        finally:
-            self._file.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
-
 def savetxt_reference(path: Path, header, table: np.ndarray, int_columns=()) -> None:
     """What write_table_csv writes, by np.savetxt (slow; for the tests)."""
     fmt = ["%d" if j in int_columns else FLOAT_FORMAT for j in range(len(header))]

@@ -24,7 +24,8 @@ from ptetc_fdm.control.triggers import TriggerSpec, make_trigger
 from ptetc_fdm.errors import ConfigError, RunInterrupted, SimulationStopped, raise_all
 from ptetc_fdm.plants import OBS_NAMES, make_plant
 from ptetc_fdm.provenance import provenance
-from ptetc_fdm.sim.record import (MAX_VALUE_BYTES, StreamingTableCSV, format_events, open_for_writing, read_back,
+from ptetc_fdm.sim.blocks import ForkedBlocks, InlineBlocks, can_fork, shared_array
+from ptetc_fdm.sim.record import (MAX_VALUE_BYTES, format_events, format_table, open_for_writing, read_back,
                                   write_table_csv)
 from ptetc_fdm.scenario.references import AttitudeReference, SpeedReference, signal
 from ptetc_fdm.scenario.schema import DEG, Scenario, disturbance_error
@@ -494,51 +495,80 @@ class RunData(NamedTuple):
     events: object
 
 
-class _RunLogs:
-    """log.csv and events.csv of a run, written block by block as the recorder hands its
-    blocks over (log.csv formatted on a background thread), and the RunData kept of them."""
+class _LogWriter:
+    """The writer of a run's blocks (:mod:`ptetc_fdm.sim.blocks`): log.csv's rows, the
+    columns the summary reads as log.csv gives them back (into ``kept``, shared with the
+    run's process), and events.csv's lines."""
 
     def __init__(self, setup: Setup, out: Path):
         self.setup = setup
-        self.kept_events = []
         header = log_header(setup)
-        self.log = StreamingTableCSV(out / "log.csv", header, int_columns=(1,),
-                                     keep=[header.index(c) for c in KEPT_COLUMNS])
+        self.keep = [header.index(c) for c in KEPT_COLUMNS]
+        rows = len(range(0, setup.grid.shape[0], setup.scenario.log_every)) * setup.scenario.n_uav
+        self.kept = shared_array((rows, len(KEPT_COLUMNS)))
+        self.rows, self.events = 0, []
+        self.log = open_for_writing(out / "log.csv")
         try:
-            self.events = open_for_writing(out / "events.csv")
-            self.events.write((",".join(event_columns(setup)) + "\n").encode("latin1"))
+            self.log.write((",".join(header) + "\n").encode("latin1"))
+            self.events_file = open_for_writing(out / "events.csv")
+            self.events_file.write((",".join(event_columns(setup)) + "\n").encode("latin1"))
         except BaseException:
             self.log.close()
             raise
+        self.files = (self.log, self.events_file)
 
-    def take(self, rec: ArrayRecorder) -> None:
-        """The rows the recorder holds (copied, the run goes on): on the writer thread, in
-        order, logged, their events written, and what the summary reads kept."""
-        block = rec.copy_rows()
+    def read(self, block: ArrayRecorder):
+        """(log rows, events.csv bytes) of a block; its events (t as read back, UAV, channel) kept."""
+        table = log_table(self.setup, block, self.setup.scenario.log_every)[1]
+        fired = np.stack([block.fired_thrust[:block.rows], block.fired_surf[:block.rows]], axis=2)
+        k, i, ch = np.nonzero(fired)            # the order of events.csv
+        self.events.append((read_back(block.t[k]), i + 1, ch))
+        return table, events_bytes(block)
 
-        def rows():
-            table = log_table(self.setup, block, self.setup.scenario.log_every)[1]
-            self.events.write(events_bytes(block))
-            fired = np.stack([block.fired_thrust, block.fired_surf], axis=2)
-            k, i, ch = np.nonzero(fired)            # the order of events.csv
-            self.kept_events.append((read_back(block.t[k]), i + 1, ch))
-            return table
-        self.log.write(rows)
+    def write(self, pending) -> None:
+        table, events = pending
+        kept = self.kept[self.rows:self.rows + len(table)]
+        for chunk in format_table(table, (1,), threads=1, keep=self.keep, kept=kept):
+            self.log.write(chunk)
+        self.events_file.write(events)
+        self.rows += len(table)
+
+    def result(self) -> tuple:
+        """(rows of log.csv, the events kept per block); both files closed."""
+        try:
+            self.log.close()
+        finally:
+            self.events_file.close()
+        return self.rows, self.events
+
+
+class _RunLogs:
+    """log.csv and events.csv of a run, written block by block as the recorder hands its
+    blocks over (by a forked child where the machine allows: sim/blocks.py), and the
+    RunData kept of them."""
+
+    def __init__(self, setup: Setup, out: Path):
+        self.writer = _LogWriter(setup, out)
+        self.blocks = None
+
+    def take(self, rec: ArrayRecorder, last: bool = False) -> None:
+        """The rows the recorder holds, to be written (the run goes on); ``last``: no more
+        follow (a run of one block is written here, not forked for)."""
+        if self.blocks is None:
+            self.blocks = ForkedBlocks(self.writer, rec) if not last and can_fork() else InlineBlocks(self.writer)
+        self.blocks.put(rec)
 
     def close(self) -> RunData:
         """Finish both files; the RunData of the whole run."""
         import pandas as pd
 
-        try:
-            self.log.close()
-        finally:
-            self.events.close()
-        blocks = self.log.kept or [np.empty((0, len(KEPT_COLUMNS)))]
-        # column by column: one copy (a 2-D concatenate, then the frame's own, cost 5x as much)
-        frame = pd.DataFrame({c: np.concatenate([b[:, j] for b in blocks])
-                              for j, c in enumerate(KEPT_COLUMNS)}, copy=False)
+        if self.blocks is None:
+            self.blocks = InlineBlocks(self.writer)
+        rows, events = self.blocks.close()
+        kept = self.writer.kept[:rows]
+        frame = pd.DataFrame({c: kept[:, j] for j, c in enumerate(KEPT_COLUMNS)}, copy=False)
         frame["uav"] = frame["uav"].astype(np.int64)
-        t, uav, ch = (np.concatenate(parts) for parts in zip(*self.kept_events)) if self.kept_events \
+        t, uav, ch = (np.concatenate(parts) for parts in zip(*events)) if events \
             else (np.empty(0), np.empty(0, np.int64), np.empty(0, np.int64))
         events = pd.DataFrame({"t_s": t, "uav": uav.astype(np.int64),
                                "channel": np.array(("thrust", "surfaces"), dtype=object)[ch]})
@@ -579,7 +609,7 @@ def _recording_applied(plant, rec: ArrayRecorder, on_step):
 def fly(setup: Setup, plant, out: Path, on_step=None):
     """The closed loop on ``plant`` with its logs, written while the run goes on: the
     recorder holds LOG_BLOCK_STEPS steps; each full block (and the last, however the run
-    ends) is appended to log.csv (formatted on a background thread) and events.csv.
+    ends) is appended to log.csv and events.csv (by a forked child: sim/blocks.py).
     Returns (recorder, the SimulationStopped or None); the recorder holds the last block,
     ``recorder.n`` is the steps done and ``recorder.kept`` the run's :class:`RunData`.
     ``on_step(k)`` is called after every step k."""
@@ -598,7 +628,7 @@ def fly(setup: Setup, plant, out: Path, on_step=None):
         stop = SimulationStopped(f"interrupted at t = {setup.grid[rec.n - 1]:.3f} s" if rec.n else "interrupted")
     finally:
         try:
-            logs.take(rec)
+            logs.take(rec, last=True)
         finally:
             rec.kept = logs.close()
     return rec, stop
@@ -760,6 +790,7 @@ def _progress(total: int):
 
     if not sys.stderr.isatty():
         return None, None
+    tqdm.monitor_interval = 0           # (no monitor thread: the log writer and the figures fork)
     bar = tqdm(total=total, unit="step", unit_scale=True, mininterval=0.5)
 
     def on_step(k):

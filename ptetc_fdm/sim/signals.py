@@ -1,7 +1,7 @@
 """SIGINT and SIGTERM during a run: noted by a handler, acted on between two steps.
 
 A handler that raised at once could land anywhere (half-way through handing a log
-block to the writer thread, say); this one only notes the signal, and the loop's
+block to the log writer, say); this one only notes the signal, and the loop's
 per-step hook calls :meth:`StopSignals.check`, which raises there (after calling the
 caller's own handler, if there was one). A second signal of the same kind acts at
 once, as it would without the handler (for a plant that hangs in a step).

@@ -1,5 +1,5 @@
-"""record.py: the CSV table written while it is filled, and runner.fly writing log.csv
-that way (the same bytes as the whole table written at the end)."""
+"""runner.fly writing log.csv and events.csv block by block: the same bytes as the
+whole tables written at the end."""
 
 import numpy as np
 import pytest
@@ -12,31 +12,6 @@ from ptetc_fdm.plants import make_plant
 from ptetc_fdm.sim.loop import ArrayRecorder, run_closed_loop
 
 PAPER = "scenarios/paper.yaml"
-
-
-def test_streamed_blocks_are_the_whole_table(tmp_path):
-    rng = np.random.default_rng(1)
-    table = np.column_stack([rng.standard_normal(5000) * 1e3, np.arange(5000) % 3 + 1,
-                             rng.standard_normal(5000)])
-    header = ("x_m", "uav", "y_m")
-    record.write_table_csv(tmp_path / "whole.csv", header, table, int_columns=(1,))
-    with record.StreamingTableCSV(tmp_path / "blocks.csv", header, int_columns=(1,)) as log:
-        for a, b in ((0, 1), (1, 1), (1, 1777), (1777, 5000)):     # an empty block too
-            log.write(lambda a=a, b=b: table[a:b])
-    assert (tmp_path / "blocks.csv").read_bytes() == (tmp_path / "whole.csv").read_bytes()
-
-
-def test_a_writer_error_surfaces_and_the_written_blocks_stay(tmp_path):
-    table = np.arange(12.0).reshape(6, 2)
-
-    def broken():
-        raise RuntimeError("no rows")
-
-    with pytest.raises(RuntimeError, match="no rows"):
-        with record.StreamingTableCSV(tmp_path / "t.csv", ("a_m", "b_m")) as log:
-            log.write(lambda: table[:3])
-            log.write(broken)
-    assert (tmp_path / "t.csv").read_text().splitlines() == ["a_m,b_m", "0,1", "2,3", "4,5"]
 
 
 def _whole_run(setup):
@@ -53,11 +28,14 @@ def _whole_run(setup):
     return rec
 
 
+@pytest.mark.parametrize("forked", [True, False])
 @pytest.mark.parametrize("every", [1, 3])
-def test_fly_streams_the_logs_of_the_whole_run(tmp_path, monkeypatch, every):
-    """Blocks of 7 steps (not a multiple of log_every 3): the recorder holds one block,
-    and log.csv and events.csv are those of the whole run written at once, byte for byte."""
+def test_fly_streams_the_logs_of_the_whole_run(tmp_path, monkeypatch, every, forked):
+    """Blocks of 7 steps (not a multiple of log_every 3), written by a forked child or
+    here: the recorder holds one block, and log.csv and events.csv are those of the whole
+    run written at once, byte for byte."""
     monkeypatch.setattr(runner, "LOG_BLOCK_STEPS", 7)
+    monkeypatch.setattr(runner, "can_fork", lambda: forked)
     scen = scenario.load(PAPER).with_changes(duration_s=0.05, log_every=every)
     setup = runner.build(scen, plant="analytic")
     plant = make_plant("analytic", setup.params, scen.n_uav, scen.dt_s)

@@ -11,7 +11,6 @@ from ptetc_fdm.cli import main
 from ptetc_fdm.errors import ConfigError
 from ptetc_fdm.scenario import schema as scenario
 from ptetc_fdm.sim import rundir, runner
-from ptetc_fdm.sim.record import StreamingTableCSV
 from ptetc_fdm.sim.rundir import RunDirectory, not_a_run_dir, partial_name
 
 PAPER = yaml.safe_load(open("scenarios/paper.yaml"))
@@ -67,7 +66,8 @@ def test_files_are_never_written_through_symlinks(short, tmp_path, capsys):
     refused(capsys, short, "--out", out, "--force", text="log.csv is a symlink")
     (tmp_path / "link").symlink_to(tmp_path / "elsewhere", target_is_directory=True)
     refused(capsys, short, "--out", tmp_path / "link", text="is a symlink")
-    for write in (lambda: StreamingTableCSV(out / "log.csv", ("t_s",)),    # every writer: O_NOFOLLOW
+    setup = runner.build(scenario.load(short))
+    for write in (lambda: runner._LogWriter(setup, out),               # every writer: O_NOFOLLOW
                   lambda: runner.write_events(out / "log.csv", runner.ArrayRecorder(1, 3))):
         with pytest.raises(OSError) as info:
             write()

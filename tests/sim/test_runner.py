@@ -2,6 +2,7 @@
 
 import errno
 import json
+import multiprocessing
 import os
 import signal
 import subprocess
@@ -250,7 +251,8 @@ class FullDisk:
     ENOSPC (part of the write that overflows goes through, as on a real disk)."""
 
     def __init__(self, budget):
-        self.left, self.real_open = budget, record.open_for_writing
+        # (shared with the forked log writer: one disk for both processes)
+        self.left, self.real_open = multiprocessing.RawValue("q", budget), record.open_for_writing
 
     def __call__(self, path, mode="wb"):
         f = self.real_open(path, mode)
@@ -258,10 +260,10 @@ class FullDisk:
 
         class Writer:
             def write(self, data):
-                n = min(len(data), max(disk.left, 0))
+                n = min(len(data), max(disk.left.value, 0))
                 f.write(data[:n])
-                disk.left -= len(data)
-                if disk.left < 0:
+                disk.left.value -= len(data)
+                if disk.left.value < 0:
                     raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
                 return len(data)
 
@@ -293,8 +295,9 @@ def test_disk_full_mid_run_is_one_line_exit_1_and_keeps_the_logs(tmp_path, capsy
     assert sorted(p.name for p in out.iterdir()) == ["events.csv", "log.csv"]
     assert main(["analyze", str(out)]) == 2
     assert capsys.readouterr().err == f"ptetc: error: {out}: {INCOMPLETE}\n"
-    monkeypatch.setattr(runner, "open_for_writing", disk.real_open)   # log.csv's disk only full
-    disk.left = 1_000_000
+    monkeypatch.setattr(runner, "open_for_writing",                   # the logs' disk only full
+                        lambda path, mode="wb": (disk.real_open if path.name == "meta.json" else disk)(path, mode))
+    disk.left.value = 1_000_000
     assert main(["run", str(scen), "--out", str(tmp_path / "run2"), "--quiet"]) == 1
     meta = json.loads((tmp_path / "run2" / "meta.json").read_text())
     assert meta["status"] == "failed" and "No space left on device" in meta["stop_reason"]
