@@ -592,11 +592,11 @@ def _run_compiled(plant, controller, thrust_trigger, surface_trigger, grid, bloc
         if r >= block:
             r = rec.row(k)
         if effects is None:
-            code, i, j = step_core(k, b, r, obs, held_t, held_d, *head, bands, *recs)
+            code, i, j = step_core(k, b, r, obs, obs, held_t, held_d, *head, bands, *recs)   # (exact sensors)
             act_t, act_d = held_t, held_d
         else:
             meas = effects.measure(k, r, obs)
-            code, i, j = step_core_measured(k, b, r, obs, meas, held_t, held_d, *head, bands, *recs)
+            code, i, j = step_core(k, b, r, obs, meas, held_t, held_d, *head, bands, *recs)
             act_t, act_d = (held_t, held_d) if code else effects.deliver(k, r)
         rec.n = k + 1
         if code:
@@ -624,15 +624,7 @@ _BAND_COLS = np.array(BAND_OBS_COLUMNS, dtype=np.int64)
 
 
 @kernel
-def step_core(k, b, r, obs, held_t, held_d, grid, trig, stop_on_band_exit, ctrl, bands, mon_f,
-              mon_i, rec_t, rec_f, rec_b):
-    """:func:`step_core_measured` with the law on the true observation (exact sensors)."""
-    return step_core_measured(k, b, r, obs, obs, held_t, held_d, grid, trig, stop_on_band_exit,
-                              ctrl, bands, mon_f, mon_i, rec_t, rec_f, rec_b)
-
-
-@kernel
-def step_core_measured(k, b, r, obs, meas, held_t, held_d, grid, trig, stop_on_band_exit, ctrl,
+def step_core(k, b, r, obs, meas, held_t, held_d, grid, trig, stop_on_band_exit, ctrl,
                        bands, mon_f, mon_i, rec_t, rec_f, rec_b):
     """Steps 1-6 of the loop for grid step k, compiled: measure, band monitor, the law
     (:func:`ptetc_fdm.control.ptetc.kernel_step` on the controller's ``kernel_data()``),
