@@ -4,7 +4,7 @@
 
 In one process: ptetc_fdm.simulate, then the first .log (the DataFrame of log.csv's
 values) and .summary. Against it, `ptetc run --quiet` in a new process (start-up,
-loop, log.csv and events.csv, the summary read back from them, four figures), into
+loop, log.csv and events.csv, the summary, four figures), into
 a temporary directory. Each time is the best of --repeat, wall clock and CPU (all
 threads; CPU time suffers less when the machine is shared); the load average is printed
 beside.
@@ -43,7 +43,7 @@ def cli(path: str, plant: str, out: str) -> tuple[float, float]:
     """Wall and CPU seconds of `ptetc run` in a new process."""
     ptetc = os.path.join(os.path.dirname(sys.executable), "ptetc")
     c0, t0 = _children_cpu(), time.perf_counter()
-    subprocess.run([ptetc, "run", path, "--plant", plant, "--out", out, "--quiet"],
+    subprocess.run([ptetc, "run", path, "--plant", plant, "--out", out, "--quiet", "--force"],
                    check=True, capture_output=True)
     return time.perf_counter() - t0, _children_cpu() - c0
 
