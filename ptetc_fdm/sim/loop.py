@@ -625,7 +625,7 @@ _BAND_COLS = np.array(BAND_OBS_COLUMNS, dtype=np.int64)
 
 @kernel
 def step_core(k, b, r, obs, meas, held_t, held_d, grid, trig, stop_on_band_exit, ctrl,
-                       bands, mon_f, mon_i, rec_t, rec_f, rec_b):
+              bands, mon_f, mon_i, rec_t, rec_f, rec_b):
     """Steps 1-6 of the loop for grid step k, compiled: measure, band monitor, the law
     (:func:`ptetc_fdm.control.ptetc.kernel_step` on the controller's ``kernel_data()``),
     trigger, hold, and row r of the recorder, exactly as the Python loop records it.

@@ -520,7 +520,7 @@ class _LogWriter:
     def read(self, block: ArrayRecorder):
         """(log rows, events.csv bytes) of a block; its events (t as read back, UAV, channel) kept."""
         table = log_table(self.setup, block, self.setup.scenario.log_every)[1]
-        fired = np.stack([block.fired_thrust[:block.rows], block.fired_surf[:block.rows]], axis=2)
+        fired = np.stack([block.fired_thrust, block.fired_surf], axis=2)
         k, i, ch = np.nonzero(fired)            # the order of events.csv
         self.events.append((read_back(block.t[k]), i + 1, ch))
         return table, events_bytes(block)
