@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from concurrent.futures import ProcessPoolExecutor
 from multiprocessing import get_context
 from pathlib import Path
@@ -32,11 +33,19 @@ def study_main(argv, prog: str, description: str, default_out: str, scenario_fil
 
     scenarios = Path(args.scenarios) if args.scenarios else shipped_dirs("scenarios")[0]
     out = Path(args.out)
+    if args.collect_only and not out.is_dir():
+        print(f"ptetc: error: {out}: no such directory (run the study without --collect-only first)",
+              file=sys.stderr)
+        return 2
     if not args.collect_only:
         with ProcessPoolExecutor(max_workers=args.jobs, mp_context=get_context("spawn")) as pool:
             for res in pool.map(_call, tasks(scenarios, out)):
                 print(f"{res['dir']}: {res['status']} {res['message']}", flush=True)
     data = collect(out, scenarios)
-    (out / result_file).write_text(json.dumps(data, indent=2) + "\n")
+    try:
+        (out / result_file).write_text(json.dumps(data, indent=2) + "\n")
+    except OSError as exc:
+        print(f"ptetc: error: {out / result_file}: {exc.strerror or exc}", file=sys.stderr)
+        return 1
     print(format_table(data))
     return 0
