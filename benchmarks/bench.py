@@ -236,10 +236,12 @@ def cli_runs(tmp: Path, seconds: float | None, repeat: int) -> dict:
         runs = [child(ptetc + [str(scen), "--plant", plant, "--out", str(tmp / f"cli_{plant}_{r}"), "--quiet"])
                 for r in range(repeat)]                 # (a new directory each: a used --out is refused)
         out[plant] = min(runs)
-    cache = Path(tempfile.mkdtemp(prefix="ptetc_numba_cache_"))
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache)}
-    out["cold"] = child(ptetc + [str(scenario_file(tmp, 0.05)), "--plant", "jsbsim",
-                                 "--out", str(tmp / "cli_cold"), "--quiet"], env=env)
+    cold = []
+    for r in range(repeat):                             # (a new, empty cache each)
+        env = {**os.environ, "NUMBA_CACHE_DIR": tempfile.mkdtemp(prefix="ptetc_numba_cache_", dir=tmp)}
+        cold.append(child(ptetc + [str(scenario_file(tmp, 0.05)), "--plant", "jsbsim",
+                                   "--out", str(tmp / f"cli_cold_{r}"), "--quiet"], env=env))
+    out["cold"] = min(cold)
     for seconds_long in (60.0, 600.0):
         out[seconds_long] = child(ptetc + [str(scenario_file(tmp, seconds_long, 100)), "--plant", "analytic",
                                            "--out", str(tmp / f"cli_{seconds_long:g}s"), "--quiet"])
