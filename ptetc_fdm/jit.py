@@ -29,6 +29,7 @@ import os
 import shutil
 import sys
 import tempfile
+import types
 
 import numba
 
@@ -208,8 +209,28 @@ def kernel(func=None, *, inline: bool = False):
     return compile if func is None else compile(func)
 
 
+def as_python(func):
+    """``func`` (a kernel) as the Python it is written in, and the kernels it calls too:
+    for one-off work such as a run's set-up, whose compilation on a first run would
+    cost more than the work. Only for kernels whose arithmetic is +, -, * in a fixed
+    order and copies (no division, no math functions): those give the compiled
+    kernel's results to the bit."""
+    py = getattr(func, "py_func", None)
+    if py is None:                              # NUMBA_DISABLE_JIT, or not a kernel
+        return func
+    if func not in _PYTHON:
+        names = py.__code__.co_names
+        scope = {**py.__globals__, **{n: as_python(py.__globals__[n]) for n in names
+                                      if hasattr(py.__globals__.get(n), "py_func")}}
+        _PYTHON[func] = types.FunctionType(py.__code__, scope, py.__name__, py.__defaults__, py.__closure__)
+    return _PYTHON[func]
+
+
+_PYTHON: dict = {}
+
+
 #: What compiling every kernel a run uses takes on the development machine (docs/performance.md).
-COMPILE_SECONDS = 20
+COMPILE_SECONDS = 15
 _announcing = False
 
 

@@ -155,3 +155,30 @@ def test_one_line_while_kernels_compile_none_otherwise():
     lines = stderr("compile")
     assert len(lines) == 1 and lines[0].startswith("ptetc: compiling kernels (first run only, ~")
     assert stderr("nothing") == []
+
+
+def test_as_python_is_the_kernel_to_the_bit_as_plain_python():
+    """as_python runs a kernel and the kernels it calls as Python: the compiled results
+    to the bit (+, -, * in a fixed order), as a plain function."""
+    import numpy as np
+
+    from ptetc_fdm.aircraft.model import _inertia, inertia
+    from ptetc_fdm.aircraft.params import load_params
+    from ptetc_fdm.control.graph import consensus_weight_links, graph_links
+
+    rng = np.random.default_rng(5)
+    a = rng.uniform(0.1, 3.0, (7, 7)) * (rng.uniform(size=(7, 7)) < 0.5)
+    np.fill_diagonal(a, 0.0)
+    leader, lead, nb = rng.uniform(size=7), rng.uniform(0.1, 2.0, 7), rng.uniform(0.1, 2.0, 7)
+    py_links = jit.as_python(graph_links)(a)
+    py = jit.as_python(consensus_weight_links)(py_links, leader, lead, nb)
+    if jit.is_compiled(graph_links):
+        assert not hasattr(jit.as_python(graph_links), "py_func")
+        links = graph_links(a)
+        assert all(np.array_equal(x, y) for x, y in zip(py_links, links))
+        assert np.array_equal(py, consensus_weight_links(links, leader, lead, nb))
+    assert py.tolist() == [lead[i] * leader[i] + nb[i] * sum(a[i, j] for j in range(7) if a[i, j] != 0.0)
+                           for i in range(7)]
+    p = load_params()
+    assert inertia(p).tolist() == [[p.Jx, 0.0, -p.Jxz], [0.0, p.Jy, 0.0], [-p.Jxz, 0.0, p.Jz]]
+    assert jit.as_python(print) is print and jit.as_python(_inertia) is jit.as_python(_inertia)

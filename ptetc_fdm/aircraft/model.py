@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from ptetc_fdm.aircraft.params import AircraftParams
-from ptetc_fdm.jit import kernel
+from ptetc_fdm.jit import as_python, kernel
 
 STATE_NAMES = (
     "x_m", "y_m", "z_m", "u_mps", "v_mps", "w_mps",
@@ -296,15 +296,10 @@ def air_data(vel: np.ndarray):
     return speed, alpha, beta
 
 
-@kernel
 def inertia(p: AircraftParams) -> np.ndarray:
-    """J of eq. (4): products of inertia enter negated, J13 = J31 = -Jxz."""
-    j = np.empty((3, 3))
-    m = _inertia(p)
-    for a in range(3):
-        for b in range(3):
-            j[a, b] = m[3 * a + b]
-    return j
+    """J of eq. (4): products of inertia enter negated, J13 = J31 = -Jxz (set-up work,
+    run as Python: :func:`ptetc_fdm.jit.as_python`)."""
+    return np.array(as_python(_inertia)(p), dtype=np.float64).reshape(3, 3)
 
 
 @kernel

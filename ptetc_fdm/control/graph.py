@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ptetc_fdm.jit import kernel
+from ptetc_fdm.jit import as_python, kernel
 
 # The graph enters through the links i <- j with a_ij != 0 (compressed rows: ptr (N+1,),
 # j (L,), a_ij (L,)), so a step costs O(links), not O(N^2). The functions taking the
@@ -91,10 +91,10 @@ def consensus_weight_links(links, leader, beta_lead, beta_nb):
         out[i] = _weight_1(links, i, leader, beta_lead, beta_nb)
     return out
 
-@kernel
 def consensus_weight(adjacency, leader, beta_lead, beta_nb):
-    """:func:`consensus_weight_links` from the (N, N) adjacency matrix."""
-    return consensus_weight_links(graph_links(adjacency), leader, beta_lead, beta_nb)
+    """:func:`consensus_weight_links` from the (N, N) adjacency matrix (set-up work, run
+    as Python: :func:`ptetc_fdm.jit.as_python`)."""
+    return as_python(consensus_weight_links)(as_python(graph_links)(adjacency), leader, beta_lead, beta_nb)
 
 @kernel
 def consensus_error_links(x, x_d, links, leader, beta_lead, beta_nb):

@@ -75,7 +75,7 @@ from ptetc_fdm.control.neighbours import _packet_1, neighbour_loop_gain, neighbo
 from ptetc_fdm.control.rbf import RBFNet, net_arrays, net_energy
 from ptetc_fdm.control.transform import band_margin, transition
 from ptetc_fdm.control.velocity import _speed_model_1, lambda_v_rate, speed_drift_fv, thrust_law, velocity_u1
-from ptetc_fdm.jit import kernel
+from ptetc_fdm.jit import as_python, kernel
 
 # ---------------------------------------------------------------- the per-step kernel
 @kernel
@@ -456,8 +456,8 @@ class PTETCController:
         cf = np.array([self.dt, c.mu, c.Tc, c.Tf, c.varsigma, c.iota, th.a1, th.a2, th.a3,
                        th.a4, o.surface_law, o.neighbour, o.filter_init, o.cross_term,
                        o.gain_cap, o.cross_limit], dtype=np.float64)
-        links = graph_links(np.ascontiguousarray(sum((gr.adjacency != 0.0).astype(float)
-                                                     for gr in self.graphs)))
+        links = as_python(graph_links)(np.ascontiguousarray(sum((gr.adjacency != 0.0).astype(float)
+                                                                for gr in self.graphs)))
         receivers = np.repeat(np.arange(n), np.diff(links[0]))
         link_w = np.array([gr.adjacency[receivers, links[1]] for gr in self.graphs])
         #: The links i <- j of the union of the graphs (receivers, senders), in the order

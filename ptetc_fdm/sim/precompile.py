@@ -1,11 +1,12 @@
-"""A first run compiles the log writers' kernels in a second process.
+"""A first run compiles the log writers' kernels (and the triggers') in a second process.
 
 numba compiles one kernel at a time in a process (one compiler lock), and a first run
 (a fresh clone, or after an edit of a kernel source) spends most of its time
 compiling: the closed-loop core in the run's own process (~13 s) and the kernels that
 write log.csv and events.csv (~6 s more). :func:`log_kernels_aside` compiles the
-latter in a child process meanwhile, on the machine's other core; they land in the
-cache, and the run loads them from there when it first writes a block. A kernel the
+latter in a child process meanwhile, on the machine's other core, and then the
+triggers and the hold, which the core compiles last; they land in the cache, and the
+run loads them from there when it first needs them. A kernel the
 child has not finished by then is compiled by the run itself, as without the child.
 """
 
@@ -18,6 +19,7 @@ import sys
 
 import numpy as np
 
+from ptetc_fdm.control.triggers import TriggerSpec, fires, hold
 from ptetc_fdm.sim import record
 
 #: Seconds the run waits for the child when it ends (it has then long finished).
@@ -25,7 +27,7 @@ WAIT_S = 60.0
 
 
 def _kernels() -> tuple:
-    return record.format_rows, record.format_events, record._read_back_g10
+    return record.format_rows, record.format_events, record._read_back_g10, fires, hold
 
 
 def cold() -> bool:
@@ -51,6 +53,15 @@ def compile_log_kernels() -> None:
     buf = np.empty(256, dtype=np.uint8)
     record.format_events(t, fired, fired.copy(), np.ones((2, 1)), np.ones((2, 1, 3)), 2, buf)
     record.read_back(t)
+
+
+def compile_trigger_kernels() -> None:
+    """The triggers and the hold with the types the closed-loop core passes them (it
+    compiles them last: from the cache then, when this process was first)."""
+    spec = TriggerSpec(0, 0.5, 1.0)
+    for shape in ((2,), (2, 3)):
+        u, held = np.zeros(shape), np.zeros(shape)
+        hold(fires(spec, u, held, True), u, held)
 
 
 @contextlib.contextmanager
@@ -81,3 +92,4 @@ def log_kernels_aside():
 
 if __name__ == "__main__":
     compile_log_kernels()
+    compile_trigger_kernels()

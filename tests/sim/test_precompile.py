@@ -1,4 +1,4 @@
-"""precompile.py: the log kernels compiled by a child process on a first run."""
+"""precompile.py: the log and trigger kernels compiled by a child process on a first run."""
 
 import os
 import subprocess
@@ -21,6 +21,7 @@ def test_an_empty_cache_is_cold_and_compiling_fills_it(tmp_path):
                          env=env, capture_output=True, text=True, check=True)
     assert out.stdout.split() == ["True"]
     precompile.compile_log_kernels()         # (here: compiled or loaded in this tree's cache)
+    precompile.compile_trigger_kernels()
     assert not precompile.cold()
 
 
@@ -49,6 +50,36 @@ def test_the_child_compiles_what_a_run_calls(tmp_path, monkeypatch):
     assert set(run) == {"format_rows", "format_events", "_read_back_g10"}
     for name, types in run.items():
         assert types <= seen[name], name
+
+
+_CORE_AFTER_CHILD = r"""
+from numba.core import event
+from ptetc_fdm.plants import make_plant
+from ptetc_fdm.scenario import schema as scenario
+from ptetc_fdm.sim import precompile, runner
+precompile.compile_trigger_kernels()
+names = []
+class Seen(event.Listener):
+    def on_start(self, ev):
+        names.append(ev.data["dispatcher"].py_func.__name__)
+    def on_end(self, ev):
+        pass
+event.register("numba:compile", Seen())
+scen = scenario.load("scenarios/paper.yaml").with_changes(duration_s=0.01)
+setup = runner.build(scen, plant="analytic")
+runner.fly(setup, make_plant("analytic", setup.params, scen.n_uav, scen.dt_s), {out!r})
+print(" ".join(names))
+"""
+
+
+def test_the_core_loads_the_triggers_the_child_compiled(tmp_path):
+    """With an empty cache: after compile_trigger_kernels, a run compiles its core and the
+    law but not fires or hold (the child's argument types are the core's)."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+    out = subprocess.run([sys.executable, "-c", _CORE_AFTER_CHILD.format(out=str(tmp_path))],
+                         env=env, capture_output=True, text=True, check=True)
+    compiled = set(out.stdout.split())
+    assert {"step_core", "control_step"} <= compiled and not {"fires", "hold"} & compiled
 
 
 def test_a_cold_cache_starts_the_child_and_waits_for_it(monkeypatch):
