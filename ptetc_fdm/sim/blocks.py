@@ -45,8 +45,8 @@ def can_fork() -> bool:
     return hasattr(os, "fork") and (os.cpu_count() or 1) > 1 and threading.active_count() == 1
 
 
-def _rows(buffers: dict, block: ArrayRecorder) -> dict:
-    return {name: a[:block.rows] for name, a in buffers.items()}
+def _rows(buffers: dict, rows: int) -> dict:
+    return {name: a[:rows] for name, a in buffers.items()}
 
 
 class InlineBlocks:
@@ -57,7 +57,8 @@ class InlineBlocks:
 
     def put(self, block: ArrayRecorder) -> None:
         """Write the rows ``block`` holds."""
-        self.writer.write(self.writer.read(ArrayRecorder.over(_rows(block.buffers(), block), block.start, block.n)))
+        rows = ArrayRecorder.over(_rows(block.buffers(), block.rows), block.start, block.n)
+        self.writer.write(self.writer.read(rows))
 
     def close(self):
         """The writer's result."""
@@ -100,7 +101,7 @@ class ForkedBlocks:
         slot = self._next
         while self._busy[slot]:
             self._receive()
-        for name, a in _rows(block.buffers(), block).items():
+        for name, a in _rows(block.buffers(), block.rows).items():
             self._slots[slot][name][:len(a)] = a
         self._busy[slot] = True
         self._send((slot, block.start, block.n, block.rows))
@@ -165,7 +166,7 @@ def _child(writer, slots: list, blocks, replies) -> None:
                 continue
             slot, start, n, rows = message
             try:
-                pending = writer.read(ArrayRecorder.over({k: a[:rows] for k, a in slots[slot].items()}, start, n))
+                pending = writer.read(ArrayRecorder.over(_rows(slots[slot], rows), start, n))
                 replies.send(("read", slot))
                 writer.write(pending)
             except BaseException as exc:  # noqa: BLE001 - the run's process raises it

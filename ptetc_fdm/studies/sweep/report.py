@@ -300,6 +300,16 @@ def _pct(frac, lo, hi) -> str:
     return "-" if frac is None else f"{100 * frac:.0f} % ({100 * lo:.0f}-{100 * hi:.0f} %)"
 
 
+def _section(title: str, intro: str, body: list[str]) -> list[str]:
+    """The markdown lines of a report section, none when ``body`` is empty."""
+    return [f"## {title}", "", intro, "", *body, ""] if body else []
+
+
+def _plain(row: dict) -> dict:
+    """A report row for report.json: its estimates as dicts (None stays None)."""
+    return {k: v._asdict() if isinstance(v, stats.Estimate) else v for k, v in row.items()}
+
+
 def write_report(out: str | Path) -> dict:
     """report.md, report.json and figures/ of a sweep directory.
 
@@ -343,19 +353,15 @@ def write_report(out: str | Path) -> dict:
         _plot_table3(meta, table, figdir / "events_hist.png")
         L += ["![event counts over the members](figures/events_hist.png)", ""]
     fewer = fewer_events(meta, table)
-    if fewer:
-        L += ["## Relative against fixed trigger, member by member", "",
-              "Members paired by index (same seed and perturbations): the fraction where the relative "
-              "trigger sends fewer events than the fixed one, and the mean ratio relative / fixed.", ""]
-        L += fewer_markdown(fewer)
-        L += [""]
+    L += _section("Relative against fixed trigger, member by member",
+                  "Members paired by index (same seed and perturbations): the fraction where the relative "
+                  "trigger sends fewer events than the fixed one, and the mean ratio relative / fixed.",
+                  fewer_markdown(fewer) if fewer else [])
     claims = member_claims(meta, table, out)
-    if claims:
-        L += ["## The paper's claims, judged on every member", "",
-              "`ptetc compare`'s claims (docs/analysis.md) on each member: its runs under each trigger and "
-              "law judged together. 'holds' counts the members where the claim holds.", ""]
-        L += claims_markdown(claims)
-        L += [""]
+    L += _section("The paper's claims, judged on every member",
+                  "`ptetc compare`'s claims (docs/analysis.md) on each member: its runs under each trigger and "
+                  "law judged together. 'holds' counts the members where the claim holds.",
+                  claims_markdown(claims) if claims else [])
     curves = axis_curves(meta, table)
     if curves:
         L += ["## Metrics against the axes", ""]
@@ -367,12 +373,8 @@ def write_report(out: str | Path) -> dict:
         L += ["", f"![{path}](figures/{f.name})", ""]
     (out / REPORT).write_text("\n".join(L))
 
-    def est(e):
-        return None if e is None else e._asdict()
     data = {"name": meta["name"], "members": len(table), "status": counts,
-            "table3": [{k: est(v) if isinstance(v, stats.Estimate) else v for k, v in r.items()} for r in t3],
-            "fewer": [{**r, "ratio": est(r["ratio"])} for r in fewer], "claims": claims,
-            "curves": {p: [{k: est(v) if isinstance(v, stats.Estimate) else v for k, v in r.items()} for r in rows]
-                       for p, rows in curves.items()}}
+            "table3": [_plain(r) for r in t3], "fewer": [_plain(r) for r in fewer], "claims": claims,
+            "curves": {p: [_plain(r) for r in rows] for p, rows in curves.items()}}
     (out / "report.json").write_text(json.dumps(data, indent=1, default=float) + "\n")
     return data
