@@ -158,7 +158,7 @@ def signal_at_step(monkeypatch, sig, k):
         def step_and_signal(*a):
             count[0] += 1
             if count[0] == k + 1:
-                os.kill(os.getpid(), sig)
+                signal.raise_signal(sig)   # in this thread: kill() may pick another thread
             return step(*a)
         plant.step = step_and_signal
         return plant
