@@ -28,16 +28,23 @@ import sys
 from pathlib import Path
 from typing import Iterable, Sequence
 
+import math
+
 from ptetc_fdm.aircraft.actuators import CHANNELS, Actuators, actuators_from_table
 from ptetc_fdm.aircraft.params import (
     AIRCRAFT_DIR,
     DEFAULT_AIRCRAFT,
     PROJECT_ROOT,
+    AircraftExtras,
     AircraftParams,
     coefficient_file,
+    load_extras,
     load_params,
     load_table,
 )
+from ptetc_fdm.aircraft.propulsion import Propulsion, thrust_coefficient, torque_coefficient
+from ptetc_fdm.aircraft.stall import blended_lift, polar_drag
+from ptetc_fdm.errors import ConfigError
 
 # Exact unit definitions (international foot and pound).
 M_PER_FT = 0.3048
@@ -61,6 +68,11 @@ INPUT_PROPERTIES = (THRUST,) + SURFACES + DV + DW
 #: FCS writes the actuator positions to THRUST and SURFACES.
 COMMANDS = ("ptetc/thrust-cmd-N", "ptetc/aileron-cmd-rad", "ptetc/elevator-cmd-rad",
             "ptetc/rudder-cmd-rad")
+
+#: With a propulsion section: the throttle (0..1) the plant writes, and the engine's thrust.
+THROTTLE = "fcs/throttle-cmd-norm"
+ENGINE_THRUST_LBS = "propulsion/engine/thrust-lbs"
+ENGINE_RPM = "propulsion/engine/propeller-rpm"
 
 _QS = ("aero/qbar-psf", "metrics/Sw-sqft")
 _ALPHA, _BETA = "aero/alpha-rad", "aero/beta-rad"
@@ -96,6 +108,25 @@ def _term(name: str, description: str, coefficient: float, factors: Sequence[str
     return lines
 
 
+def _table_term(name: str, description: str, alpha: Sequence[float], values: Sequence[float]) -> list[str]:
+    """One aerodynamic function: qbar S table(alpha) (JSBSim interpolates linearly, holds the ends)."""
+    lines = [f'      <function name="aero/ptetc/{name}">',
+             f"        <description>{description}</description>",
+             "        <product>"]
+    lines += [f"          <property>{prop}</property>" for prop in _QS]
+    lines += ["          <table>",
+              f'            <independentVar lookup="row">{_ALPHA}</independentVar>',
+              "            <tableData>"]
+    lines += [f"              {num(a)} {num(v)}" for a, v in zip(alpha, values)]
+    lines += ["            </tableData>", "          </table>", "        </product>", "      </function>"]
+    return lines
+
+
+def _optional(terms: list) -> list:
+    """The terms whose coefficient is not 0 (Table 1's model has none of the optional ones)."""
+    return [_term(*t) for t in terms if t[2] != 0.0]
+
+
 def _axis(name: str, terms: Iterable[list[str]]) -> list[str]:
     lines = [f'    <axis name="{name}">']
     for t in terms:
@@ -104,7 +135,7 @@ def _axis(name: str, terms: Iterable[list[str]]) -> list[str]:
     return lines
 
 
-def _aerodynamics(p: AircraftParams, actuated: bool = False) -> list[str]:
+def _aerodynamics(p: AircraftParams, actuated: bool = False, extras: AircraftExtras | None = None) -> list[str]:
     nondim = p.nondim_rates > 0.5
     if nondim:
         rate_p, rate_q, rate_r = ("aero/bi2vel", _P), ("aero/ci2vel", _Q), ("aero/bi2vel", _R)
@@ -122,16 +153,34 @@ def _aerodynamics(p: AircraftParams, actuated: bool = False) -> list[str]:
                "    <!-- Surfaces (rad), written by the plant; no FCS. -->"]
         out += [f'    <property value="0">{s}</property>' for s in SURFACES]
     out.append(f"    <!-- Rate derivatives multiply {unit_note}. -->")
-    out += _axis("DRAG", [
-        _term("drag-CD0", "CD0 qbar S", p.CD0, ()),
-    ])
-    out += _axis("SIDE", [
-        _term("side-CYbeta", "CYbeta beta qbar S (SIDE positive right)", p.CYbeta, (_BETA,)),
-    ])
-    out += _axis("LIFT", [
-        _term("lift-CL0", "CL0 qbar S", p.CL0, ()),
-        _term("lift-CLalpha", "CLalpha alpha qbar S", p.CLalpha, (_ALPHA,)),
-    ])
+    st = extras.stall if extras is not None else None
+    if st is None:
+        drag = [_term("drag-CD0", "CD0 qbar S", p.CD0, ())] + _optional([
+            ("drag-CD_alpha", "CD_alpha alpha qbar S", p.CD_alpha, (_ALPHA,))])
+        lift = [_term("lift-CL0", "CL0 qbar S", p.CL0, ()),
+                _term("lift-CLalpha", "CLalpha alpha qbar S", p.CLalpha, (_ALPHA,))]
+    else:
+        alpha = extras.breakpoints.alpha_rad
+        drag = [_table_term("drag-polar", f"CD(alpha) qbar S: CD_p + (CL0 + CLalpha alpha)^2 / (pi e AR), "
+                                          f"e = {num(st.e)} (Beard and McLain eq. 4.11)",
+                            alpha, polar_drag(alpha, p.CL0, p.CLalpha, p.S, p.b, st).tolist())]
+        lift = [_table_term("lift-blended", f"CL(alpha) qbar S: linear lift blended into a flat plate's, "
+                                            f"M = {num(st.M)}, alpha0 = {num(st.alpha0)} rad "
+                                            f"(Beard and McLain eq. 4.9, 4.10)",
+                            alpha, blended_lift(alpha, p.CL0, p.CLalpha, st).tolist())]
+    drag += _optional([("drag-CD_q", "CD_q q' qbar S", p.CD_q, rate_q),
+                       ("drag-CD_de", "CD_de elevator qbar S", p.CD_de, (de,))])
+    lift += _optional([("lift-CL_q", "CL_q q' qbar S", p.CL_q, rate_q),
+                       ("lift-CL_de", "CL_de elevator qbar S", p.CL_de, (de,))])
+    side = (_optional([("side-CY0", "CY0 qbar S", p.CY0, ())])
+            + [_term("side-CYbeta", "CYbeta beta qbar S (SIDE positive right)", p.CYbeta, (_BETA,))]
+            + _optional([("side-CY_p", "CY_p p' qbar S", p.CY_p, rate_p),
+                         ("side-CY_r", "CY_r r' qbar S", p.CY_r, rate_r),
+                         ("side-CY_da", "CY_da aileron qbar S", p.CY_da, (da,)),
+                         ("side-CY_dr", "CY_dr rudder qbar S", p.CY_dr, (dr,))]))
+    out += _axis("DRAG", drag)
+    out += _axis("SIDE", side)
+    out += _axis("LIFT", lift)
     out += _axis("ROLL", [
         _term("roll-Cl0", "Cl0 qbar S b", p.Cl0, (), b),
         _term("roll-Clbeta", "Clbeta beta qbar S b", p.Clbeta, (_BETA,), b),
@@ -201,12 +250,13 @@ def _moment(name: str, description: str, row: Sequence[float], axis: int) -> lis
             + body + ["      </function>"] + _direction(axis) + ["    </moment>"])
 
 
-def _external_reactions(p: AircraftParams) -> list[str]:
+def _external_reactions(p: AircraftParams, thrust: bool = True) -> list[str]:
     jmat = ((p.Jx, 0.0, -p.Jxz), (0.0, p.Jy, 0.0), (-p.Jxz, 0.0, p.Jz))
     out = ["  <external_reactions>",
            "    <!-- Inputs (SI), written by the plant. -->"]
-    out += [f'    <property value="0">{s}</property>' for s in (THRUST,) + DV + DW]
-    out += _force("thrust", "commanded body-x thrust: N to lbf", THRUST, LBF_PER_N, 0)
+    out += [f'    <property value="0">{s}</property>' for s in ((THRUST,) if thrust else ()) + DV + DW]
+    if thrust:
+        out += _force("thrust", "commanded body-x thrust: N to lbf", THRUST, LBF_PER_N, 0)
     for k, ax in enumerate("xyz"):
         out += _force(f"disturbance-force-{ax}", f"m d_v{ax} of eq. (1): m/s^2 to lbf (m = {num(p.m)} kg)",
                       DV[k], p.m * LBF_PER_N, k)
@@ -215,6 +265,45 @@ def _external_reactions(p: AircraftParams) -> list[str]:
                        f"(J d_w)_{ax} of eq. (1): N m to lbf ft", jmat[k], k)
     out.append("  </external_reactions>")
     return out
+
+
+def _propeller_table(name: str, J: Sequence[float], values: Sequence[float]) -> list[str]:
+    return ([f'      <table name="{name}" type="internal">', "        <tableData>"]
+            + [f"          {num(j)} {num(v)}" for j, v in zip(J, values)]
+            + ["        </tableData>", "      </table>"])
+
+
+def _propulsion(pr: Propulsion, J: Sequence[float], name: str) -> list[str]:
+    """JSBSim's brushless DC motor and a fixed-pitch propeller, inline, at the CG along body x:
+    C_THRUST = C_T(J) and C_POWER = 2 pi C_Q(J) (the supplement's fits at the breakpoints)."""
+    ct = [thrust_coefficient(pr, j) for j in J]
+    cp = [2.0 * math.pi * torque_coefficient(pr, j) for j in J]
+    return (["  <propulsion>",
+             f"    <!-- The throttle {THROTTLE} (0..1), written by the plant; the motor voltage is",
+             "         maxvolts x throttle. Motor and propeller of the coefficient file's propulsion section. -->",
+             f'    <engine name="{name} motor">',
+             f'      <brushless_dc_motor name="{name} motor">',
+             f'        <velocityconstant>{num(pr.KV)}</velocityconstant>',
+             f'        <coilresistance unit="OHMS">{num(pr.R_motor)}</coilresistance>',
+             f'        <noloadcurrent unit="AMPERES">{num(pr.i0)}</noloadcurrent>',
+             f'        <maxvolts unit="VOLTS">{num(pr.V_max)}</maxvolts>',
+             "      </brushless_dc_motor>",
+             f'      <thruster name="{name} propeller">',
+             f'        <propeller name="{name} propeller" version="1.1">',
+             f'          <ixx unit="KG*M2">{num(pr.Ixx)}</ixx>',
+             f'          <diameter unit="M">{num(pr.D_prop)}</diameter>',
+             f"          <numblades>{int(pr.blades)}</numblades>",
+             "          <constspeed>0</constspeed>"]
+            + ["    " + ln for ln in _propeller_table("C_THRUST", J, ct) + _propeller_table("C_POWER", J, cp)]
+            + ["        </propeller>",
+               '        <location unit="IN">'] + ["    " + o for o in _ORIGIN] + ["        </location>",
+               '        <orient unit="DEG">', "          <roll>0</roll>", "          <pitch>0</pitch>",
+               "          <yaw>0</yaw>", "        </orient>",
+               "        <sense>1</sense>",
+               "        <p_factor>0</p_factor>",
+               "      </thruster>",
+               "    </engine>",
+               "  </propulsion>"])
 
 
 def _flight_control(act: Actuators) -> list[str]:
@@ -247,9 +336,10 @@ def _flight_control(act: Actuators) -> list[str]:
 
 
 def render_aircraft_xml(params_or_table_path: AircraftParams | str | Path | None = None,
-                        name: str | None = None, actuators: Actuators | None = None) -> str:
-    """The JSBSim aircraft XML for an AircraftParams (with ``actuators``, None: none) or a
-    coefficient file (its own actuators section; default file: ptetc_uav's)."""
+                        name: str | None = None, actuators: Actuators | None = None,
+                        extras: AircraftExtras | None = None) -> str:
+    """The JSBSim aircraft XML for an AircraftParams (with ``actuators`` and ``extras``, None:
+    none) or a coefficient file (its own sections; default file: ptetc_uav's)."""
     if isinstance(params_or_table_path, AircraftParams):
         p, src = params_or_table_path, None
         name = name or DEFAULT_AIRCRAFT
@@ -258,7 +348,13 @@ def render_aircraft_xml(params_or_table_path: AircraftParams | str | Path | None
         table = load_table(src)
         p = load_params(src)
         actuators = actuators_from_table(src, table)
+        extras = load_extras(src)
         name = name or str(table.get("name", DEFAULT_AIRCRAFT))
+    propulsion = extras.propulsion if extras is not None else None
+    stall = extras.stall if extras is not None else None
+    if propulsion is not None and actuators is not None:
+        raise ConfigError(src or name, "actuators", "an aircraft with a propulsion section takes no "
+                                                    "actuators section yet (its thrust is the engine's)")
     conv = "nondimensional" if p.nondim_rates > 0.5 else "per_rad_s"
     ft, ft2 = 1.0 / M_PER_FT, 1.0 / M_PER_FT**2
     inertia = 1.0 / KGM2_PER_SLUGFT2
@@ -278,11 +374,15 @@ def render_aircraft_xml(params_or_table_path: AircraftParams | str | Path | None
         f'<fdm_config name="{name}" version="2.0" release="ALPHA">',
         "  <fileheader>",
         "    <author>ptetc_fdm.aircraft.jsbsim_xml</author>",
-        "    <description>Table 1 UAV of Han et al., Machines 2025, 13(3), 192: eq. (1)"
-        + (" with a commanded body-x thrust, no engine, no FCS, no ground contacts.</description>"
-           if actuators is None else
-           " with a commanded body-x thrust through actuators (flight_control), no engine,"
-           " no ground contacts.</description>"),
+        ("    <description>Table 1 UAV of Han et al., Machines 2025, 13(3), 192: eq. (1)"
+         + (" with a commanded body-x thrust, no engine, no FCS, no ground contacts.</description>"
+            if actuators is None else
+            " with a commanded body-x thrust through actuators (flight_control), no engine,"
+            " no ground contacts.</description>")) if propulsion is None and stall is None else
+        (f"    <description>{name}: the linear derivatives of eq. (1)"
+         + (", lift and drag tables through stall" if stall is not None else "")
+         + (", an electric motor and propeller driven by a throttle" if propulsion is not None else "")
+         + "; no ground contacts.</description>"),
         "  </fileheader>",
         "  <metrics>",
         f'    <wingarea unit="FT2">{num(p.S * ft2)}</wingarea>',
@@ -310,10 +410,12 @@ def render_aircraft_xml(params_or_table_path: AircraftParams | str | Path | None
         "  <!-- No contact points: the ground never exerts a force. -->",
         "  <ground_reactions/>",
     ]
-    lines += _external_reactions(p)
+    if propulsion is not None:
+        lines += _propulsion(propulsion, extras.breakpoints.J, name)
+    lines += _external_reactions(p, thrust=propulsion is None)
     if actuators is not None:
         lines += _flight_control(actuators)
-    lines += _aerodynamics(p, actuated=actuators is not None)
+    lines += _aerodynamics(p, actuated=actuators is not None, extras=extras)
     lines.append("</fdm_config>")
     return "\n".join(lines) + "\n"
 

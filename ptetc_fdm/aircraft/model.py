@@ -30,7 +30,7 @@ STATE_NAMES = (
 AIR_NAMES = ("V_mps", "alpha_rad", "beta_rad")
 POS, VEL, ATT, RATE = slice(0, 3), slice(3, 6), slice(6, 9), slice(9, 12)
 
-if len(AircraftParams._fields) != 31:      # params_from_array lists the fields
+if len(AircraftParams._fields) != 42:      # params_from_array lists the fields
     raise ImportError("AircraftParams changed: update model.params_from_array")
 
 
@@ -42,11 +42,12 @@ def params_array(p: AircraftParams) -> np.ndarray:
 
 @kernel
 def params_from_array(a) -> AircraftParams:
-    """The inverse of :func:`params_array` (inside compiled code: 31 loads)."""
+    """The inverse of :func:`params_array` (inside compiled code: 42 loads)."""
     return AircraftParams(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8], a[9],
                           a[10], a[11], a[12], a[13], a[14], a[15], a[16], a[17], a[18],
                           a[19], a[20], a[21], a[22], a[23], a[24], a[25], a[26], a[27],
-                          a[28], a[29], a[30])
+                          a[28], a[29], a[30], a[31], a[32], a[33], a[34], a[35], a[36],
+                          a[37], a[38], a[39], a[40], a[41])
 
 
 # ---------------------------------------------------------------- one UAV (scalars)
@@ -188,6 +189,26 @@ def _aero_force_r3t(p: AircraftParams, speed, alpha, beta, r3t):
 
 
 @kernel
+def _force_increments(p: AircraftParams, speed, rp, rq, rr, da, de, dr):
+    """The optional derivatives' parts of C_D, C_Y, C_L (rates and surfaces; 0 for Table 1):
+    CD_q q' + CD_de de, CY_p p' + CY_r r' + CY_da da + CY_dr dr, CL_q q' + CL_de de."""
+    f_lat, f_lon = _rate_factors(p, speed)
+    pr, qr, rr = rp * f_lat, rq * f_lon, rr * f_lat
+    cd = p.CD_q * qr + p.CD_de * de
+    cy = p.CY_p * pr + p.CY_r * rr + p.CY_da * da + p.CY_dr * dr
+    cl = p.CL_q * qr + p.CL_de * de
+    return cd, cy, cl
+
+
+@kernel
+def _control_force(p: AircraftParams, speed, r3t, rp, rq, rr, da, de, dr):
+    """qbar S R3^T [-dC_D, dC_Y, -dC_L] of :func:`_force_increments`: body force (N)."""
+    cd, cy, cl = _force_increments(p, speed, rp, rq, rr, da, de, dr)
+    qs = dynamic_pressure(p, speed) * p.S
+    return _mv(r3t, -cd * qs, cy * qs, -cl * qs)
+
+
+@kernel
 def _aero_moment(p: AircraftParams, speed, alpha, beta, rp, rq, rr):
     """aero_moment for one UAV."""
     c_l, c_m, c_n = _moment_coefficients(p, speed, alpha, beta, rp, rq, rr)
@@ -311,10 +332,14 @@ def dynamic_pressure(p: AircraftParams, speed):
 @kernel
 def aero_force_coefficients(p: AircraftParams, alpha, beta):
     """C_D, C_Y, C_L of eq. (6) from Table 1: CD0, CYbeta beta, CL0 + CLalpha alpha
-    (elementwise: numbers or arrays)."""
+    (elementwise: numbers or arrays), with the optional CD_alpha alpha and CY0 when the
+    aircraft has optional derivatives (``force_terms``)."""
     cd = p.CD0 + 0.0 * alpha
     cy = p.CYbeta * beta
     cl = p.CL0 + p.CLalpha * alpha
+    if p.force_terms > 0.5:
+        cd = cd + p.CD_alpha * alpha
+        cy = cy + p.CY0
     return cd, cy, cl
 
 
@@ -374,8 +399,14 @@ def _xdot_row(p: AircraftParams, ji, jm, src, r, i, thrust, surfaces, d_v, d_w, 
 
     ua, va, wa = _air_relative(r1, u, v, w, air, a, i)
     speed, alpha, beta = _air(ua, va, wa)
-    fx, fy, fz = _aero_force_r3t(p, speed, alpha, beta,
-                                 _r3t_from_velocity(ua, va, wa, speed, alpha, beta))
+    r3t = _r3t_from_velocity(ua, va, wa, speed, alpha, beta)
+    fx, fy, fz = _aero_force_r3t(p, speed, alpha, beta, r3t)
+    if p.force_terms > 0.5:     # (a branch: Table 1's arithmetic stays bit for bit)
+        ex, ey, ez = _control_force(p, speed, r3t, rp - air[a, i, 3], rq - air[a, i, 4], rr - air[a, i, 5],
+                                    surfaces[i, 0], surfaces[i, 1], surfaces[i, 2])
+        fx += ex
+        fy += ey
+        fz += ez
     fx += thrust[i]
     cx, cy, cz = _cross(rp, rq, rr, u, v, w)
     gx, gy, gz = _mtv(r1, 0.0, 0.0, p.g)

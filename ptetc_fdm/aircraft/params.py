@@ -20,6 +20,9 @@ from typing import Iterator, NamedTuple, Sequence
 import numpy as np
 
 from ptetc_fdm.aircraft.actuators import Actuators, actuators_from_table
+from ptetc_fdm.aircraft.propulsion import Propulsion, propulsion_from_table, propulsion_problems
+from ptetc_fdm.aircraft.stall import Stall, stall_from_table
+from ptetc_fdm.aircraft.tables import Breakpoints, breakpoints_from_table
 from ptetc_fdm.data import PROJECT_ROOT, shipped_dirs
 from ptetc_fdm.errors import ConfigError, raise_all
 from ptetc_fdm.yamlfile import bad_numbers, read_mapping
@@ -51,7 +54,11 @@ _UNITS = {
     "CL0": "1", "CD0": "1", "Cl0": "1", "Cm0": "1", "Cn0": "1",
     "Clp": "s/rad", "Clr": "s/rad", "Cmq": "s/rad", "Cnp": "s/rad", "Cnr": "s/rad",
 }
-_RATE_KEYS = ("Clp", "Clr", "Cmq", "Cnp", "Cnr")
+#: Optional aerodynamic derivatives (the textbook's, beyond Table 1's set): 0 when absent.
+#: The rate ones (CD_q, CL_q, CY_p, CY_r) follow rate_convention like Clp ... Cnr.
+OPTIONAL_AERO = ("CD_alpha", "CD_q", "CD_de", "CL_q", "CL_de", "CY0", "CY_p", "CY_r", "CY_da", "CY_dr")
+_UNITS.update({"CY0": "1", "CD_q": "s/rad", "CL_q": "s/rad", "CY_p": "s/rad", "CY_r": "s/rad"})
+_RATE_KEYS = ("Clp", "Clr", "Cmq", "Cnp", "Cnr", "CD_q", "CL_q", "CY_p", "CY_r")
 
 
 class AircraftParams(NamedTuple):
@@ -59,6 +66,9 @@ class AircraftParams(NamedTuple):
 
     ``nondim_rates`` is 1.0 when the rate derivatives multiply p b/2V, q cbar/2V,
     r b/2V, and 0.0 when they multiply the rates in rad/s (Table 1's units).
+    The fields after it are the optional derivatives (:data:`OPTIONAL_AERO`, 0 for
+    Table 1) and ``force_terms``: 1.0 when any of them is not 0 (eq. (1) then adds
+    them; without, its arithmetic is Table 1's operation for operation).
     """
 
     rho: float
@@ -92,6 +102,17 @@ class AircraftParams(NamedTuple):
     Cn_da: float
     Cn_dr: float
     nondim_rates: float
+    CD_alpha: float = 0.0
+    CD_q: float = 0.0
+    CD_de: float = 0.0
+    CL_q: float = 0.0
+    CL_de: float = 0.0
+    CY0: float = 0.0
+    CY_p: float = 0.0
+    CY_r: float = 0.0
+    CY_da: float = 0.0
+    CY_dr: float = 0.0
+    force_terms: float = 0.0
 
 
 def aircraft_dirs() -> list[Path]:
@@ -178,9 +199,10 @@ def load_table(path: Path) -> dict:
         if not isinstance(block, dict):
             problems.append(ConfigError(path, section, "missing or not a mapping"))
             continue
-        for key in sorted(set(block) - set(keys), key=str):
+        optional = OPTIONAL_AERO if section == "aero" else ()
+        for key in sorted(set(block) - set(keys) - set(optional), key=str):
             problems.append(ConfigError(path, f"{section}.{key}", "unknown coefficient"))
-        for key in keys:
+        for key in keys + tuple(k for k in optional if k in block):
             field = f"{section}.{key}"
             entry = block.get(key)
             if not isinstance(entry, dict) or "value" not in entry:
@@ -199,10 +221,18 @@ def load_table(path: Path) -> dict:
                 problems.append(ConfigError(path, f"{field}.unit", f"must be {expected!r}, got {unit!r}"))
     if not problems:
         problems = [ConfigError(path, field, reason) for field, reason in physical_problems(values)]
+    for read in (actuators_from_table, stall_from_table, propulsion_from_table):
+        try:
+            read(path, raw)
+        except ConfigError as err:
+            problems.extend(err.errors)
     try:
-        actuators_from_table(path, raw)
+        breakpoints_from_table(path, raw, needed=raw.get("stall") is not None or raw.get("propulsion") is not None)
     except ConfigError as err:
         problems.extend(err.errors)
+    if not problems and raw.get("propulsion") is not None:
+        problems = [ConfigError(path, field, reason)
+                    for field, reason in propulsion_problems(propulsion_from_table(path, raw), values)]
     raise_all(problems)
     return raw
 
@@ -238,10 +268,51 @@ def load_params(path: Path | None = None, rate_convention: str | None = None) ->
     path = coefficient_file() if path is None else Path(path)
     raw = load_table(path)
     values = {k: float(raw[s][k]["value"]) for s, keys in _SECTIONS.items() for k in keys}
+    extra = {k: float(raw["aero"][k]["value"]) for k in OPTIONAL_AERO if k in raw["aero"]}
+    values.update(extra)
+    values["force_terms"] = 1.0 if any(v != 0.0 for v in extra.values()) else 0.0
     conv = rate_convention or raw.get("rate_convention", "per_rad_s")
     if conv not in RATE_CONVENTIONS:
         raise ConfigError(path, "rate_convention", f"must be one of {RATE_CONVENTIONS}, got {conv!r}")
     return AircraftParams(**values, nondim_rates=1.0 if conv == "nondimensional" else 0.0)
+
+
+class AircraftExtras(NamedTuple):
+    """What a coefficient file may add to eq. (1)'s model, for JSBSim: lift and drag through
+    stall, a motor and propeller, the breakpoints of their tables (each None when absent)."""
+
+    stall: Stall | None = None
+    propulsion: Propulsion | None = None
+    breakpoints: Breakpoints | None = None
+
+
+def load_extras(path: Path | None = None) -> AircraftExtras:
+    """The stall, propulsion and tables sections of a coefficient file (all None for Table 1)."""
+    path = coefficient_file() if path is None else Path(path)
+    raw = load_table(path)
+    return AircraftExtras(stall_from_table(path, raw), propulsion_from_table(path, raw),
+                          breakpoints_from_table(path, raw, needed=False))
+
+
+def load_stall(path: Path | None = None) -> Stall | None:
+    """The blended lift and drag of a coefficient file (:mod:`ptetc_fdm.aircraft.stall`); None
+    without a ``stall`` section."""
+    path = coefficient_file() if path is None else Path(path)
+    return stall_from_table(path, load_table(path))
+
+
+def load_propulsion(path: Path | None = None) -> Propulsion | None:
+    """The motor and propeller of a coefficient file (:mod:`ptetc_fdm.aircraft.propulsion`);
+    None without a ``propulsion`` section (thrust is then an ideal force)."""
+    path = coefficient_file() if path is None else Path(path)
+    return propulsion_from_table(path, load_table(path))
+
+
+def load_breakpoints(path: Path | None = None) -> Breakpoints | None:
+    """The breakpoints of the JSBSim tables (:mod:`ptetc_fdm.aircraft.tables`); None without."""
+    path = coefficient_file() if path is None else Path(path)
+    raw = load_table(path)
+    return breakpoints_from_table(path, raw, needed=False)
 
 
 def load_actuators(path: Path | None = None) -> Actuators | None:

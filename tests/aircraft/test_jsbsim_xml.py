@@ -95,3 +95,20 @@ def test_actuated_model_has_one_limited_actuator_per_channel():
     declared = {p.text for p in fcs.findall("property")}
     assert declared == set(jsbsim_xml.COMMANDS)
     assert not [p for p in root.find("aerodynamics").findall("property")]
+
+
+def test_aerosonde_model_is_regenerated_exactly():
+    committed = (AIRCRAFT_DIR / "aerosonde" / "aerosonde.xml").read_text()
+    assert jsbsim_xml.render_aircraft_xml(coefficient_file("aerosonde")) == committed
+
+
+def test_aerosonde_model_has_tables_engine_and_no_thrust_force():
+    root = ET.fromstring(jsbsim_xml.render_aircraft_xml(coefficient_file("aerosonde")))
+    engine = root.find("propulsion/engine")
+    assert engine.find("brushless_dc_motor/velocityconstant").text == "145.0"
+    prop = engine.find("thruster/propeller")
+    assert {t.get("name") for t in prop.findall("table")} == {"C_THRUST", "C_POWER"}
+    assert [f.get("name") for f in root.iter("force")] == [f"disturbance-force-{a}" for a in "xyz"]
+    names = {f.get("name") for f in root.iter("function")}
+    assert {"aero/ptetc/lift-blended", "aero/ptetc/drag-polar", "aero/ptetc/lift-CL_de"} <= names
+    assert "aero/ptetc/lift-CL0" not in names and "aero/ptetc/side-CY_p" not in names   # zero terms left out
