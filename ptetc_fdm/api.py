@@ -139,7 +139,7 @@ def _fly(setup: runner.Setup, progress: bool) -> Result:
     """The run as a Result; whatever ended it early (any exception) in ``result.stop``."""
     announce_compilation()
     scen = setup.scenario
-    rec = ArrayRecorder(setup.grid.shape[0], scen.n_uav, applied=setup.actuators is not None)
+    rec = ArrayRecorder(setup.grid.shape[0], scen.n_uav, applied=setup.logs_applied)
     bar, tick = runner._progress(setup.grid.shape[0]) if progress else (None, None)
     stop = None
     plant = make_plant(setup.plant_kind, setup.params, scen.n_uav, scen.dt_s, setup.environment,

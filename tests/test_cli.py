@@ -277,3 +277,35 @@ def test_every_command_that_writes_refuses_an_unusable_out_as_run_does(tmp_path,
               "under a file": f"{f} is not a directory"}[kind]
     assert err == [f"ptetc: error: {out}: {reason}"]
     assert f.read_text() == "x" and list(real.iterdir()) == []
+
+
+AEROSONDE_TABLE = open("aircraft/aerosonde/coefficients.yaml").read()
+
+
+def _short_J(text):
+    start = text.index("  J:\n    value: [")
+    return text[:start] + "  J:\n    value: [0, 1" + text[text.index("]", start):]
+
+
+@pytest.mark.parametrize("old,new,field", [
+    ("0.375, 0.4, 0.425,", "0.375, 0.35, 0.425,", "tables.J.value[16]"),         # not monotone
+    ("0.375, 0.4, 0.425,", "0.375, .nan, 0.425,", "tables.J.value[16]"),         # NaN
+    (None, _short_J, "tables.J.value"),                                          # wrong length
+    ("V_max: {value: 44.4,", "V_max: {value: 11.1,", "propulsion"),           # no trim thrust
+    ("KV: {value: 145.0,", "KV: {value: 100.0,", "propulsion"),               # too slow a motor for 25 m/s
+])
+@pytest.mark.parametrize("command", ["validate", "run"])
+def test_bad_aerosonde_table_one_line_exit_2(tmp_path, capsys, command, old, new, field):
+    """A malformed coefficient file: one line naming file and field, exit 2, nothing written."""
+    assert old is None or old in AEROSONDE_TABLE
+    folder = tmp_path / "planes" / "bad"
+    folder.mkdir(parents=True)
+    (folder / "coefficients.yaml").write_text(new(AEROSONDE_TABLE) if old is None
+                                              else AEROSONDE_TABLE.replace(old, new, 1))
+    out = tmp_path / "out"
+    argv = [command, "scenarios/minimal.yaml", "--aircraft-dir", str(tmp_path / "planes"),
+            "--set", "aircraft=bad"] + (["--out", str(out)] if command == "run" else [])
+    assert main(argv) == 2
+    lines = errors(capsys)
+    assert len(lines) == 1 and f"coefficients.yaml: {field}" in lines[0], lines
+    assert not out.exists()

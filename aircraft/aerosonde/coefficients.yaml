@@ -74,8 +74,10 @@ stall:
   e: {value: 0.9, unit: "1", source: supplement e}
   # The supplement gives C_D_p = 0.0 beside C_D_0 = 0.043; with 0 the polar of eq. (4.11)
   # would be induced drag only (0.006 at the 25 m/s trim, an eighth of the linear model's).
-  # Chosen here: C_D_p = C_D_0, the parasitic drag of the same file (docs/aerosonde.md).
-  CD_p: {value: 0.043, unit: "1", source: supplement C_D_0 (its C_D_p = 0.0 not used)}
+  # Chosen here: the C_D_p at which the polar equals the linear CD0 + CD_alpha alpha at the
+  # book's trim (Va0 = 25 m/s, alpha = 0.0497 rad): CD0 + CD_alpha a - (CL0 + CLalpha a)^2 / (pi e AR)
+  # = 0.03848, so that the two models meet at trim and part away from it (docs/aerosonde.md).
+  CD_p: {value: 0.03848, unit: "1", source: "chosen, polar = linear drag at the 25 m/s trim"}
 
 # Motor and propeller, the supplement's "Propeller thrust / torque parameters (see addendum
 # by McLain)" (ptetc_fdm/aircraft/propulsion.py has the equations).

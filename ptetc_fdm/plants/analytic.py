@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ptetc_fdm.aircraft.params import AircraftParams
+from ptetc_fdm.aircraft.propulsion import thrust_of_throttle, throttle_for_thrust
 from ptetc_fdm.errors import ConfigError
 from ptetc_fdm.jit import kernel
 from ptetc_fdm.aircraft.model import (_air, _air_relative, _inertia, _mat9, _r1, _xdot_row, inertia,
@@ -122,12 +123,22 @@ class AnalyticPlant(Plant):
     ``integrator``: "rk4" (the paper's), or "jsbsim": ``substeps`` Adams-Bashforth frames per
     step with the matched JSBSim plant's restart ladder (:func:`ptetc_fdm.plants.multistep.ab_frames`;
     without actuators), the integration of the cross-check under turbulence (docs/wind.md).
+
+    With ``propulsion`` (:class:`ptetc_fdm.aircraft.propulsion.Propulsion`) the thrust command
+    goes through the throttle: ``throttle`` = the mapping of the command at the airspeed of the
+    step's start (:func:`~ptetc_fdm.aircraft.propulsion.throttle_for_thrust`), and the thrust
+    flown over the step is the book model's thrust of that throttle (the command inside the
+    throttle range: an ideal thrust that saturates). ``applied`` (N, 4) is then that thrust and
+    the surfaces, as the JSBSim plant reports its engine's.
     """
 
     input_delay_steps = 0
 
     def __init__(self, params: AircraftParams, n_uav: int, dt: float, actuators=None,
-                 substeps: int = ACTUATOR_SUBSTEPS, integrator: str = "rk4"):
+                 substeps: int = ACTUATOR_SUBSTEPS, integrator: str = "rk4", propulsion=None):
+        if propulsion is not None and actuators is not None:
+            raise ConfigError("AnalyticPlant", "actuators", "an aircraft with a propulsion section takes "
+                                                            "no actuators section yet")
         if integrator not in ("rk4", "jsbsim"):
             raise ConfigError("AnalyticPlant", "integrator", f"one of rk4, jsbsim, got {integrator!r}")
         if integrator == "jsbsim" and actuators is not None:
@@ -146,6 +157,8 @@ class AnalyticPlant(Plant):
         self._air = np.zeros((3, n_uav, 6))          # still air unless set_wind
         self.wind_spec = self.wind_series = None
         self._k = 0
+        self.propulsion = propulsion
+        self.throttle = None
 
     def set_wind(self, spec, n_steps: int, record: bool = True) -> None:
         """Fly the wind of ``spec`` (:class:`ptetc_fdm.world.wind.WindSpec`): its series if it
@@ -166,6 +179,22 @@ class AnalyticPlant(Plant):
         return np.concatenate((s.wind[k], s.rates[k]), axis=1)
 
     def reset(self, x0, thrust, surfaces):
+        obs = self._reset(x0, thrust, surfaces)
+        if self.propulsion is not None:
+            self._speed = obs[:, 12].copy()
+            self._through_throttle(thrust, surfaces)
+        return obs
+
+    def _through_throttle(self, thrust, surfaces):
+        """The thrust command -> throttle at the airspeed of the step's start -> the thrust flown."""
+        thrust = np.broadcast_to(np.asarray(thrust, dtype=float), (self.n_uav,))
+        rho = self.params.rho
+        self.throttle = throttle_for_thrust(self.propulsion, rho, self._speed, thrust)
+        flown = thrust_of_throttle(self.propulsion, rho, self._speed, self.throttle)
+        self.applied = np.column_stack((flown, np.broadcast_to(surfaces, (self.n_uav, 3))))
+        return flown
+
+    def _reset(self, x0, thrust, surfaces):
         self.x = np.array(x0, dtype=float).reshape(self.n_uav, 12)
         if self.actuators is not None:
             self.applied = self.actuators.reset(np.broadcast_to(thrust, (self.n_uav,)),
@@ -187,6 +216,14 @@ class AnalyticPlant(Plant):
         return obs
 
     def step(self, thrust, surfaces, d_v, d_w):
+        if self.propulsion is not None:
+            thrust = self._through_throttle(thrust, surfaces)
+        obs = self._step(thrust, surfaces, d_v, d_w)
+        if self.propulsion is not None:
+            self._speed = obs[:, 12].copy()
+        return obs
+
+    def _step(self, thrust, surfaces, d_v, d_w):
         if self.integrator == "jsbsim":
             obs = self._step_multistep(_f64(thrust), _f64(surfaces), _f64(d_v), _f64(d_w))
         else:

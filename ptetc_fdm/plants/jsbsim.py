@@ -49,6 +49,15 @@ continuous like the analytic plant's.
 
 reset() sets the disturbances to zero (it takes none): a reference plant fed
 the input one step late must get zero disturbances on its first step.
+
+An aircraft with a propulsion section (``extras.propulsion``) has JSBSim's electric motor and
+propeller instead of the commanded thrust force: the plant writes the throttle that the
+propulsion model maps the thrust command to at the airspeed of the step's start (as the
+analytic plant does), and ``applied`` (N, 4) holds the engine's thrust (N) at the state
+returned and the surfaces. reset() spins the propeller up to its steady speed at the initial
+state (JSBSim's own steady-state search steps the propeller speed by 0.5 s, unstable for a
+light propeller): frames with the state integrators off, then run_ic() again, so that the first
+derivatives carry the thrust.
 """
 
 from __future__ import annotations
@@ -61,16 +70,20 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from ptetc_fdm.aircraft.params import DEFAULT_AIRCRAFT, AircraftParams, find_aircraft
+from ptetc_fdm.aircraft.params import DEFAULT_AIRCRAFT, AircraftExtras, AircraftParams, find_aircraft
+from ptetc_fdm.aircraft.propulsion import throttle_for_thrust
 from ptetc_fdm.errors import ConfigError
 from ptetc_fdm.jit import kernel
 from ptetc_fdm.aircraft.jsbsim_xml import (
     COMMANDS,
     DV,
     DW,
+    ENGINE_THRUST_LBS,
     KGM3_PER_SLUGFT3,
     M_PER_FT,
+    N_PER_LBF,
     SURFACES,
+    THROTTLE,
     THRUST,
     render_aircraft_xml,
     render_planet_xml,
@@ -163,7 +176,8 @@ class JSBSimPlant(Plant):
                  substeps: int | None = None,
                  restart: bool | None = None,
                  latitude_deg: float = 0.0, longitude_deg: float = 0.0,
-                 planet_ref_altitude_m: float = 100.0, actuators=None):
+                 planet_ref_altitude_m: float = 100.0, actuators=None,
+                 extras: AircraftExtras | None = None):
         import jsbsim
 
         if environment not in ENVIRONMENTS:
@@ -206,7 +220,11 @@ class JSBSimPlant(Plant):
         _silence_jsbsim()
         model_xml = find_aircraft(aircraft) / f"{aircraft}.xml"
         self.actuators = actuators
-        wanted = render_aircraft_xml(params, name=aircraft, actuators=actuators)
+        self.propulsion = extras.propulsion if extras is not None else None
+        if self.propulsion is not None and actuators is not None:
+            raise ConfigError("JSBSimPlant", "actuators", "an aircraft with a propulsion section takes "
+                                                          "no actuators section yet")
+        wanted = render_aircraft_xml(params, name=aircraft, actuators=actuators, extras=extras)
         with tempfile.TemporaryDirectory(prefix="ptetc_jsbsim_") as tmp:
             tmp = Path(tmp)
             if model_xml.is_file() and _body(model_xml.read_text()) == _body(wanted):
@@ -245,8 +263,10 @@ class JSBSimPlant(Plant):
         self._nodes = []
         self._set, self._get, self._run = [], [], []
         # With actuators the plant writes the commands and reads the positions back.
-        written = (COMMANDS if actuators is not None else (THRUST,) + SURFACES) + DV + DW
+        written = (COMMANDS if actuators is not None else
+                   ((THRUST,) if self.propulsion is None else (THROTTLE,)) + SURFACES) + DV + DW
         self._get_applied = []
+        self._get_thrust = []
         for fdm in self.fdms:
             pm = fdm.get_property_manager()
             inputs = [pm.get_node(p, False) for p in written]
@@ -256,6 +276,8 @@ class JSBSimPlant(Plant):
                 raise ConfigError(model_xml, "", f"JSBSim model lacks properties {missing}")
             if actuators is not None:
                 self._get_applied += [pm.get_node(p, False).get_double_value for p in (THRUST,) + SURFACES]
+            if self.propulsion is not None:
+                self._get_thrust.append(pm.get_node(ENGINE_THRUST_LBS, False).get_double_value)
             self._nodes.append((inputs, reads))
             self._set.append(tuple(n.set_double_value for n in inputs))
             self._get.append(tuple(n.get_double_value for n in reads))
@@ -318,7 +340,7 @@ class JSBSimPlant(Plant):
             fdm["ic/q-rad_sec"] = x[10]
             fdm["ic/r-rad_sec"] = x[11]
             sets = self._set[i]
-            sets[0](float(thrust[i]))
+            sets[0](float(self._throttle(i, thrust[i], x)))
             for k in range(3):
                 sets[1 + k](float(surfaces[i, k]))
                 sets[4 + k](0.0)
@@ -327,6 +349,11 @@ class JSBSimPlant(Plant):
                 self._wind[i].before_ic()
             if not fdm.run_ic():
                 raise ConfigError("JSBSimPlant", "reset", f"JSBSim run_ic failed for UAV {i}")
+            if self.propulsion is not None:
+                self._spin_up(fdm)
+                if self._wind:
+                    self._wind[i].before_ic()
+                fdm.run_ic()
             if self._wind:
                 self._wind[i].after_ic()
             fdm.set_sim_time(0.0)
@@ -342,16 +369,67 @@ class JSBSimPlant(Plant):
                 # step is an Euler step, and measured against RK4 this start beats
                 # the restart ladder, so no ladder after reset.
                 self._restart_at[i] = len(self._restart_seq)
-                self._last_u[i] = (float(thrust[i]),) + tuple(float(v) for v in surfaces[i])
-        self._read_applied()
+                self._last_u[i] = (float(self._throttle(i, thrust[i], x)),) + tuple(float(v) for v in surfaces[i])
         obs = self._observe(flat)
+        if self.propulsion is not None:
+            self._speed = obs[:, 12].copy()
+            self._read_thrust(surfaces)
+        else:
+            self._read_applied()
         if self._wind:
             self.wind_record = [] if self.record else None
             if self.record:
                 self._record_wind(self.wind_at_state(), obs)
         return obs
 
+    def _throttle(self, i: int, thrust: float, x) -> float:
+        """What reset writes first: the throttle of ``thrust`` at the initial airspeed |v| of
+        UAV i (the command itself without propulsion)."""
+        if self.propulsion is None:
+            return thrust
+        return float(throttle_for_thrust(self.propulsion, self.params.rho, float(np.linalg.norm(x[3:6])), thrust))
+
+    #: Spin-up: frames of dt = SPIN_UP_DT_S with the state frozen, at most SPIN_UP_FRAMES, until
+    #: the propeller speed changes by less than SPIN_UP_RPM_TOL rpm in a frame.
+    SPIN_UP_DT_S, SPIN_UP_FRAMES, SPIN_UP_RPM_TOL = 0.001, 5000, 1e-9
+
+    def _spin_up(self, fdm) -> None:
+        """The propeller to its steady speed at the IC state and throttle: frames with JSBSim's
+        state integrators off (code 0: the state stays), the propeller speed integrated."""
+        saved = [fdm[p] for p in INTEGRATOR_PROPERTIES]
+        dt = fdm.get_delta_t()
+        for p in INTEGRATOR_PROPERTIES:
+            fdm[p] = 0
+        fdm.set_dt(self.SPIN_UP_DT_S)
+        rpm = fdm["propulsion/engine/propeller-rpm"]
+        for _ in range(self.SPIN_UP_FRAMES):
+            fdm.run()
+            new = fdm["propulsion/engine/propeller-rpm"]
+            if abs(new - rpm) < self.SPIN_UP_RPM_TOL:
+                break
+            rpm = new
+        for p, v in zip(INTEGRATOR_PROPERTIES, saved):
+            fdm[p] = v
+        fdm.set_dt(dt)
+        fdm.set_sim_time(0.0)
+
+    def _read_thrust(self, surfaces) -> None:
+        """applied: the engines' thrust (N) at the state last returned, and the surfaces."""
+        t = np.array([g() for g in self._get_thrust]) * N_PER_LBF
+        self.applied = np.column_stack((t, np.broadcast_to(surfaces, (self.n_uav, 3))))
+
     def step(self, thrust, surfaces, d_v, d_w):
+        if self.propulsion is not None:
+            self.throttle = throttle_for_thrust(self.propulsion, self.params.rho, self._speed,
+                                                np.asarray(thrust, dtype=float))
+            obs = self._step_inputs(self.throttle, surfaces, d_v, d_w)
+            self._speed = obs[:, 12].copy()
+            self._read_thrust(surfaces)
+            return obs
+        return self._step_inputs(thrust, surfaces, d_v, d_w)
+
+    def _step_inputs(self, thrust, surfaces, d_v, d_w):
+        """step() with the first input as written (thrust, or the throttle with propulsion)."""
         if self._restart_at is not None:
             obs = self._step_restart(thrust, surfaces, d_v, d_w)
         else:

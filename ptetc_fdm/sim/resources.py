@@ -14,7 +14,7 @@ import os
 import re
 from typing import NamedTuple
 
-from ptetc_fdm.aircraft.params import coefficient_file, load_actuators
+from ptetc_fdm.aircraft.params import coefficient_file, load_actuators, load_propulsion
 from ptetc_fdm.errors import ConfigError
 from ptetc_fdm.sim.runner import KEPT_COLUMNS, log_columns
 
@@ -48,7 +48,8 @@ def estimate(scenario) -> Estimate:
     steps = scenario.n_steps
     every = scenario.log_every
     rows = -(-steps // every) * scenario.n_uav
-    columns = log_columns(scenario, load_actuators(coefficient_file(scenario.aircraft)) is not None)
+    table = coefficient_file(scenario.aircraft)
+    columns = log_columns(scenario, load_actuators(table) is not None or load_propulsion(table) is not None)
     log_bytes = int(rows * len(columns) * LOG_BYTES_PER_VALUE)
     ram = RAM_BASE_BYTES + RAM_PER_STEP_BYTES * steps + 8 * len(KEPT_COLUMNS) * rows
     return Estimate(steps, rows, log_bytes, ram)

@@ -15,7 +15,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ptetc_fdm.aircraft.limits import plausible_limits
-from ptetc_fdm.aircraft.params import AircraftParams, coefficient_file, load_actuators, load_params
+from ptetc_fdm.aircraft.params import AircraftParams, coefficient_file, load_actuators, load_extras, load_params
 from ptetc_fdm.analysis.summary import KEPT_COLUMNS, write_summary
 from ptetc_fdm.control import gains as G
 from ptetc_fdm.control import laws as L
@@ -69,11 +69,15 @@ LOG_DESCRIPTIONS = {
     "da_held_rad": ("rad", "aileron applied over the step"),
     "de_held_rad": ("rad", "elevator applied over the step"),
     "dr_held_rad": ("rad", "rudder applied over the step"),
-    "Tx_applied_N": ("N", "with actuators only: thrust the actuator delivers at t_s (the *_held_* "
-                          "columns are then the commands; docs/actuators.md)"),
-    "da_applied_rad": ("rad", "with actuators only: aileron position at t_s"),
-    "de_applied_rad": ("rad", "with actuators only: elevator position at t_s"),
-    "dr_applied_rad": ("rad", "with actuators only: rudder position at t_s"),
+    "Tx_applied_N": ("N", "with actuators or a propulsion section only: thrust the actuator delivers at t_s "
+                          "(with a propulsion section: the engine's, through the throttle mapping; "
+                          "docs/aerosonde.md) (the *_held_* columns are then the commands; docs/actuators.md)"),
+    "da_applied_rad": ("rad", "with actuators only: aileron position at t_s (with a propulsion section: "
+                              "the aileron held)"),
+    "de_applied_rad": ("rad", "with actuators only: elevator position at t_s (with a propulsion section: "
+                              "the elevator held)"),
+    "dr_applied_rad": ("rad", "with actuators only: rudder position at t_s (with a propulsion section: "
+                              "the rudder held)"),
 }
 EVENT_DESCRIPTIONS = {
     "t_s": ("s", "time of the transmission"),
@@ -103,6 +107,14 @@ class Setup(NamedTuple):
     #: The aircraft's actuators (aircraft.actuators.Actuators), None for an ideal aircraft.
     actuators: object = None
     effects: Effects | None = None          # sensors and network (sim.effects)
+    #: The aircraft's motor and propeller (aircraft.propulsion.Propulsion), None: an ideal thrust.
+    propulsion: object = None
+
+    @property
+    def logs_applied(self) -> bool:
+        """log.csv has the *_applied_* columns: with actuators, or with a propulsion section
+        (the engine's thrust)."""
+        return self.actuators is not None or self.propulsion is not None
 
     @property
     def refs(self) -> P.ReferenceSamples:
@@ -280,6 +292,11 @@ def build(scenario: Scenario, plant: str | None = None, trigger: str | None = No
     # (load_params has checked the actuators section: no second report of its problems)
     actuators = None if params is None else _attempt(problems, _changed_actuators, scenario,
                                                      load_actuators(coefficient_file(scenario.aircraft)))
+    propulsion = None if params is None else getattr(
+        _attempt(problems, load_extras, coefficient_file(scenario.aircraft)), "propulsion", None)
+    if propulsion is not None and actuators is not None:
+        problems.append(ConfigError(coefficient_file(scenario.aircraft), "actuators",
+                                    "an aircraft with a propulsion section takes no actuators section yet"))
     # the controller's copy of the aircraft (scenario.mismatch); the plant flies ``params``
     ctrl_params = params if params is None or scenario.mismatch is None \
         else scenario.mismatch.controller_params(params)
@@ -294,7 +311,7 @@ def build(scenario: Scenario, plant: str | None = None, trigger: str | None = No
         controller = _build_user_law(scenario, grid, inputs, ctrl_params, actuators, top, effects,
                                      thrust_tr, surf_tr)
         return Setup(scenario, params, plant or scenario.plant, environment or scenario.environment,
-                     grid, inputs, thrust_tr, surf_tr, controller, actuators, effects)
+                     grid, inputs, thrust_tr, surf_tr, controller, actuators, effects, propulsion)
     if spec.law == "baseline":           # (it takes the references of the whole run)
         if spec.command_filter.enabled:
             problems.append(ConfigError(scenario.source, "controller.command_filter.enabled",
@@ -305,7 +322,7 @@ def build(scenario: Scenario, plant: str | None = None, trigger: str | None = No
                                "baseline", P.thresholds_from_triggers(thrust_tr, surf_tr), np.nonzero(top.adjacency))
         _check_blocks(scenario, inputs, controller)
         return Setup(scenario, params, plant or scenario.plant, environment or scenario.environment,
-                     grid, inputs, thrust_tr, surf_tr, controller, actuators, effects)
+                     grid, inputs, thrust_tr, surf_tr, controller, actuators, effects, propulsion)
     c = spec.constants
     schedule = _attempt(problems, gain_schedule, scenario)
     rbf_v = _attempt(problems, _rbf, scenario, "controller.rbf_speed", spec.rbf_speed)
@@ -329,7 +346,7 @@ def build(scenario: Scenario, plant: str | None = None, trigger: str | None = No
         controller = _command_filtered(scenario, controller, actuators)
     _check_blocks(scenario, inputs, controller)
     return Setup(scenario, params, plant or scenario.plant, environment or scenario.environment,
-                 grid, inputs, thrust_tr, surf_tr, controller, actuators, effects)
+                 grid, inputs, thrust_tr, surf_tr, controller, actuators, effects, propulsion)
 
 
 def _build_user_law(scenario: Scenario, grid, inputs, params, actuators, top, effects, thrust_tr, surf_tr):
@@ -433,7 +450,7 @@ def log_columns(scenario: Scenario, actuated: bool) -> tuple[str, ...]:
 
 def log_header(setup: Setup) -> tuple[str, ...]:
     """log.csv's columns for this run (:func:`log_columns`), then a user law's signals."""
-    return log_columns(setup.scenario, setup.actuators is not None) + law_columns(setup)
+    return log_columns(setup.scenario, setup.logs_applied) + law_columns(setup)
 
 
 #: log.csv's last columns under a user law: one per name of its ``signal_names``.
@@ -670,7 +687,7 @@ def fly(setup: Setup, plant, out: Path, on_step=None):
     out = Path(out)
     logs = _RunLogs(setup, out)
     rec = ArrayRecorder(min(LOG_BLOCK_STEPS, setup.grid.shape[0]), scen.n_uav, on_full=logs.take,
-                        applied=setup.actuators is not None)
+                        applied=setup.logs_applied)
     step_done = None if on_step is None else (lambda k, *_: on_step(k))
     stop = None
     try:
