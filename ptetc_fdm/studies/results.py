@@ -23,6 +23,7 @@ The runs, each in its own directory under OUT (the usual run directories):
     wind-*/, crosscheck-wind-*/
                       the wind study (studies/wind.py: claims per turbulence level, cross-check
                       under wind, turbulence spectra)
+    modelerror/       the Aerosonde's open-loop model error, twin against JSBSim (studies/modelerror.py)
     sweep-*/          `ptetc sweep scenarios/sweeps/<name>.yaml` (SWEEPS), after the others, on a
                       LocalCluster of --jobs workers (members done are kept); sweep-laws/ is the
                       survival study of docs/laws.md (studies/laws.py)
@@ -55,6 +56,7 @@ from ptetc_fdm.studies import actuators as A
 from ptetc_fdm.studies import breaking as B
 from ptetc_fdm.studies import compare as C
 from ptetc_fdm.studies import laws as _laws
+from ptetc_fdm.studies import modelerror as _modelerror
 from ptetc_fdm.studies import realistic as R
 from ptetc_fdm.studies import stress as S
 from ptetc_fdm.studies import wind as _wind
@@ -84,7 +86,9 @@ REALISTIC_DIR = "realistic"
 #: Figures of the docs (--figures DIR): file name -> its source under OUT.
 FIGURES = {"paper_jsbsim_errors.png": "paper-matched/figures/fig3_errors_jsbsim.png",
            "funnel_analytic_states.png": "funnel/figures/fig3_states_analytic.png",
-           "aircraft_poles.png": "aircraft/poles.png"}
+           "aircraft_poles.png": "aircraft/poles.png",
+           "aerosonde_modelerror.png": "modelerror/modelerror.png"}
+MODELERROR_DIR = "modelerror"
 PLANT_LABEL = {("analytic", "analytic"): "analytic", ("jsbsim", "matched"): "JSBSim matched",
                ("jsbsim", "standard"): "JSBSim standard"}
 VAR_NAME = {"V": "speed", "phi": "roll", "theta": "pitch", "psi": "yaw"}
@@ -143,6 +147,7 @@ def tasks(scenarios: Path, out: Path) -> list[tuple]:
     rest += [(B.study_task, (str(scenarios / "paper.yaml"), name, str(out / BREAKING_DIR / name)))
              for name in B.ACTUATOR_STUDIES]
     rest += R.tasks(scenarios, out / REALISTIC_DIR)
+    rest += [(_modelerror.task, (str(out / MODELERROR_DIR),))]
     return slow + rest + runs["networked"] + runs["funnel"] + _wind.tasks(scenarios, out, _crosscheck)
 
 
@@ -268,7 +273,8 @@ def collect(out: Path) -> dict:
             "actuator_limits": A.collect(out / LIMITS_DIR),
             "realistic": R.collect(out / REALISTIC_DIR),
             "network": network, "breaking": B.collect(out / BREAKING_DIR),
-            "wind": _wind.collect(out), "sweeps": sweeps, "laws": _laws.collect(out / f"sweep-{_laws.SWEEP}")}
+            "wind": _wind.collect(out), "sweeps": sweeps, "laws": _laws.collect(out / f"sweep-{_laws.SWEEP}"),
+            "modelerror": _modelerror.collect(out / MODELERROR_DIR)}
 
 
 # ---------------------------------------------------------------- formatting
@@ -736,6 +742,7 @@ REGIONS = {
     "sweep-thresholds": region_sweep_thresholds,
     "realistic": region_realistic,
     "laws-survival": lambda data: _laws.table(data.get("laws")),
+    "aerosonde-modelerror": lambda data: _modelerror.table_markdown(data.get("modelerror")),
 }
 REGIONS.update(_wind.REGIONS)
 FIGURES.update(_wind.FIGURES)
