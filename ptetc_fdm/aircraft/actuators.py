@@ -21,6 +21,10 @@ The section (every entry ``{value, unit, source}``, like the rest of the table):
         rate_limit: {value: 5000.0, unit: N/s}    # optional
         delay: {value: 0.0, unit: s}              # optional
 
+With a ``propulsion`` section (docs/aerosonde.md) the thrust channel takes ``max`` and
+``reverse`` only: they bound the thrust command before it becomes a throttle, and the
+engine's own dynamics are its propeller's (JSBSim) rather than a lag or rate limit.
+
 Both plants fly these values through the same discrete model
 (:mod:`ptetc_fdm.plants.actuators`; on JSBSim the FCS components that
 :mod:`ptetc_fdm.aircraft.jsbsim_xml` writes from them).
@@ -142,6 +146,10 @@ def actuators_from_table(path: Path | str, raw: dict) -> Actuators | None:
         problems.append(ConfigError(path, f"{SECTION}.{key}", f"unknown channel; one of {list(CHANNELS)}"))
     got = {name: _channel(path, name, section.get(name), _THRUST_KEYS if name == "thrust" else _SURFACE_KEYS,
                           problems) for name in CHANNELS}
+    if raw.get("propulsion") is not None:
+        for key in sorted(set(got["thrust"]) - {"max", "reverse"}):
+            problems.append(ConfigError(path, f"{SECTION}.thrust.{key}", "not with a propulsion section: "
+                                        "the engine's dynamics are its propeller's (only max and reverse)"))
     raise_all(problems)
     th = got["thrust"]
     lo = (0.0 - th.get("reverse", 0.0),) + tuple(-got[s]["limit"] for s in SURFACE_CHANNELS)

@@ -44,7 +44,6 @@ from ptetc_fdm.aircraft.params import (
 )
 from ptetc_fdm.aircraft.propulsion import Propulsion, thrust_coefficient, torque_coefficient
 from ptetc_fdm.aircraft.stall import blended_lift, polar_drag
-from ptetc_fdm.errors import ConfigError
 
 # Exact unit definitions (international foot and pound).
 M_PER_FT = 0.3048
@@ -306,16 +305,19 @@ def _propulsion(pr: Propulsion, J: Sequence[float], name: str) -> list[str]:
                "  </propulsion>"])
 
 
-def _flight_control(act: Actuators) -> list[str]:
+def _flight_control(act: Actuators, propulsion: bool = False) -> list[str]:
     """The actuators as FCS components, one channel each: a unit ``<pure_gain>`` clipping the
     command to the travel, then an ``<actuator>`` (lag, rate limit, delay, clip) writing the
-    position (the order and the discrete behaviour: :mod:`ptetc_fdm.plants.actuators`)."""
+    position (the order and the discrete behaviour: :mod:`ptetc_fdm.plants.actuators`). With
+    ``propulsion`` the surfaces only (the plant bounds the thrust command and writes the throttle)."""
+    first = 1 if propulsion else 0
     out = ['  <flight_control name="ptetc actuators">',
            "    <!-- Commands (SI), written by the plant; positions read back from"
-           " ptetc/thrust-N and ptetc/*-rad. -->"]
-    out += [f'    <property value="0">{c}</property>' for c in COMMANDS]
+           + (" ptetc/thrust-N and ptetc/*-rad. -->" if not propulsion else
+              " ptetc/*-rad; the throttle goes to the engine unchanged. -->")]
+    out += [f'    <property value="0">{c}</property>' for c in COMMANDS[first:]]
     out.append('    <channel name="actuators">')
-    for j, (ch, cmd, pos) in enumerate(zip(CHANNELS, COMMANDS, (THRUST,) + SURFACES)):
+    for j, (ch, cmd, pos) in list(enumerate(zip(CHANNELS, COMMANDS, (THRUST,) + SURFACES)))[first:]:
         lo, hi = num(act.lo[j]), num(act.hi[j])
         clip = ["        <clipto>", f"          <min>{lo}</min>", f"          <max>{hi}</max>",
                 "        </clipto>"]
@@ -352,9 +354,6 @@ def render_aircraft_xml(params_or_table_path: AircraftParams | str | Path | None
         name = name or str(table.get("name", DEFAULT_AIRCRAFT))
     propulsion = extras.propulsion if extras is not None else None
     stall = extras.stall if extras is not None else None
-    if propulsion is not None and actuators is not None:
-        raise ConfigError(src or name, "actuators", "an aircraft with a propulsion section takes no "
-                                                    "actuators section yet (its thrust is the engine's)")
     conv = "nondimensional" if p.nondim_rates > 0.5 else "per_rad_s"
     ft, ft2 = 1.0 / M_PER_FT, 1.0 / M_PER_FT**2
     inertia = 1.0 / KGM2_PER_SLUGFT2
@@ -414,7 +413,7 @@ def render_aircraft_xml(params_or_table_path: AircraftParams | str | Path | None
         lines += _propulsion(propulsion, extras.breakpoints.J, name)
     lines += _external_reactions(p, thrust=propulsion is None)
     if actuators is not None:
-        lines += _flight_control(actuators)
+        lines += _flight_control(actuators, propulsion=propulsion is not None)
     lines += _aerodynamics(p, actuated=actuators is not None, extras=extras)
     lines.append("</fdm_config>")
     return "\n".join(lines) + "\n"

@@ -136,9 +136,6 @@ class AnalyticPlant(Plant):
 
     def __init__(self, params: AircraftParams, n_uav: int, dt: float, actuators=None,
                  substeps: int = ACTUATOR_SUBSTEPS, integrator: str = "rk4", propulsion=None):
-        if propulsion is not None and actuators is not None:
-            raise ConfigError("AnalyticPlant", "actuators", "an aircraft with a propulsion section takes "
-                                                            "no actuators section yet")
         if integrator not in ("rk4", "jsbsim"):
             raise ConfigError("AnalyticPlant", "integrator", f"one of rk4, jsbsim, got {integrator!r}")
         if integrator == "jsbsim" and actuators is not None:
@@ -179,19 +176,26 @@ class AnalyticPlant(Plant):
         return np.concatenate((s.wind[k], s.rates[k]), axis=1)
 
     def reset(self, x0, thrust, surfaces):
-        obs = self._reset(x0, thrust, surfaces)
-        if self.propulsion is not None:
-            self._speed = obs[:, 12].copy()
-            self._through_throttle(thrust, surfaces)
+        if self.propulsion is None:
+            return self._reset(x0, thrust, surfaces)
+        x = np.array(x0, dtype=float).reshape(self.n_uav, 12)
+        self._speed = observe(x)[:, 12].copy()        # (the airspeed without wind: the mapping's at t = 0)
+        flown = self._through_throttle(thrust, surfaces)
+        obs = self._reset(x0, flown, surfaces)
+        self._speed = obs[:, 12].copy()
         return obs
 
     def _through_throttle(self, thrust, surfaces):
-        """The thrust command -> throttle at the airspeed of the step's start -> the thrust flown."""
+        """The thrust command (bounded by the thrust actuator's range, if any) -> throttle at the
+        airspeed of the step's start -> the thrust flown (then the surfaces' actuators, if any)."""
         thrust = np.broadcast_to(np.asarray(thrust, dtype=float), (self.n_uav,))
+        if self.actuators is not None:
+            thrust = np.clip(thrust, self.actuators.lo[0], self.actuators.hi[0])
         rho = self.params.rho
         self.throttle = throttle_for_thrust(self.propulsion, rho, self._speed, thrust)
         flown = thrust_of_throttle(self.propulsion, rho, self._speed, self.throttle)
-        self.applied = np.column_stack((flown, np.broadcast_to(surfaces, (self.n_uav, 3))))
+        if self.actuators is None:
+            self.applied = np.column_stack((flown, np.broadcast_to(surfaces, (self.n_uav, 3))))
         return flown
 
     def _reset(self, x0, thrust, surfaces):

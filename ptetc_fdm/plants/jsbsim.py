@@ -221,9 +221,6 @@ class JSBSimPlant(Plant):
         model_xml = find_aircraft(aircraft) / f"{aircraft}.xml"
         self.actuators = actuators
         self.propulsion = extras.propulsion if extras is not None else None
-        if self.propulsion is not None and actuators is not None:
-            raise ConfigError("JSBSimPlant", "actuators", "an aircraft with a propulsion section takes "
-                                                          "no actuators section yet")
         wanted = render_aircraft_xml(params, name=aircraft, actuators=actuators, extras=extras)
         with tempfile.TemporaryDirectory(prefix="ptetc_jsbsim_") as tmp:
             tmp = Path(tmp)
@@ -263,8 +260,9 @@ class JSBSimPlant(Plant):
         self._nodes = []
         self._set, self._get, self._run = [], [], []
         # With actuators the plant writes the commands and reads the positions back.
-        written = (COMMANDS if actuators is not None else
-                   ((THRUST,) if self.propulsion is None else (THROTTLE,)) + SURFACES) + DV + DW
+        surface_inputs = COMMANDS[1:] if actuators is not None else SURFACES
+        written = (((THRUST,) if actuators is None else COMMANDS[:1]) if self.propulsion is None
+                   else (THROTTLE,)) + surface_inputs + DV + DW
         self._get_applied = []
         self._get_thrust = []
         for fdm in self.fdms:
@@ -274,8 +272,10 @@ class JSBSimPlant(Plant):
             if any(n is None for n in inputs + reads):
                 missing = [p for p, n in zip(written + _READ, inputs + reads) if n is None]
                 raise ConfigError(model_xml, "", f"JSBSim model lacks properties {missing}")
-            if actuators is not None:
+            if actuators is not None and self.propulsion is None:
                 self._get_applied += [pm.get_node(p, False).get_double_value for p in (THRUST,) + SURFACES]
+            elif actuators is not None:        # the surfaces' positions (the thrust: the engine's)
+                self._get_applied += [pm.get_node(p, False).get_double_value for p in SURFACES]
             if self.propulsion is not None:
                 self._get_thrust.append(pm.get_node(ENGINE_THRUST_LBS, False).get_double_value)
             self._nodes.append((inputs, reads))
@@ -387,7 +387,8 @@ class JSBSimPlant(Plant):
         UAV i (the command itself without propulsion)."""
         if self.propulsion is None:
             return thrust
-        return float(throttle_for_thrust(self.propulsion, self.params.rho, float(np.linalg.norm(x[3:6])), thrust))
+        return float(throttle_for_thrust(self.propulsion, self.params.rho, float(np.linalg.norm(x[3:6])),
+                                         self._bounded(thrust)))
 
     #: Spin-up: frames of dt = SPIN_UP_DT_S with the state frozen, at most SPIN_UP_FRAMES, until
     #: the propeller speed changes by less than SPIN_UP_RPM_TOL rpm in a frame.
@@ -414,14 +415,25 @@ class JSBSimPlant(Plant):
         fdm.set_sim_time(0.0)
 
     def _read_thrust(self, surfaces) -> None:
-        """applied: the engines' thrust (N) at the state last returned, and the surfaces."""
+        """applied: the engines' thrust (N) at the state last returned, and the surfaces (their
+        actuators' positions with actuators, else as held)."""
         t = np.array([g() for g in self._get_thrust]) * N_PER_LBF
+        if self._get_applied:
+            pos = np.fromiter(map(_call, self._get_applied), np.float64, len(self._get_applied))
+            surfaces = pos.reshape(self.n_uav, 3)
         self.applied = np.column_stack((t, np.broadcast_to(surfaces, (self.n_uav, 3))))
+
+    def _bounded(self, thrust):
+        """The thrust command within the thrust actuator's range (the command itself without one)."""
+        thrust = np.asarray(thrust, dtype=float)
+        if self.actuators is None:
+            return thrust
+        return np.clip(thrust, self.actuators.lo[0], self.actuators.hi[0])
 
     def step(self, thrust, surfaces, d_v, d_w):
         if self.propulsion is not None:
             self.throttle = throttle_for_thrust(self.propulsion, self.params.rho, self._speed,
-                                                np.asarray(thrust, dtype=float))
+                                                self._bounded(thrust))
             obs = self._step_inputs(self.throttle, surfaces, d_v, d_w)
             self._speed = obs[:, 12].copy()
             self._read_thrust(surfaces)
@@ -439,7 +451,7 @@ class JSBSimPlant(Plant):
                     thrust.tolist(), surfaces.tolist(), d_v.tolist(), d_w.tolist()):
                 _frame(run, s, pre, t, a, e, r, vx, vy, vz, wx, wy, wz)
             obs = self._read_observation()
-        if self._get_applied:
+        if self._get_applied and self.propulsion is None:
             self._read_applied()
         return obs
 

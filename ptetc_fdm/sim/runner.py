@@ -294,9 +294,6 @@ def build(scenario: Scenario, plant: str | None = None, trigger: str | None = No
                                                      load_actuators(coefficient_file(scenario.aircraft)))
     propulsion = None if params is None else getattr(
         _attempt(problems, load_extras, coefficient_file(scenario.aircraft)), "propulsion", None)
-    if propulsion is not None and actuators is not None:
-        problems.append(ConfigError(coefficient_file(scenario.aircraft), "actuators",
-                                    "an aircraft with a propulsion section takes no actuators section yet"))
     # the controller's copy of the aircraft (scenario.mismatch); the plant flies ``params``
     ctrl_params = params if params is None or scenario.mismatch is None \
         else scenario.mismatch.controller_params(params)

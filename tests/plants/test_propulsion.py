@@ -88,3 +88,67 @@ def test_table1_plants_have_no_throttle():
         plant = make_plant(kind, p, 1, DT)
         assert plant.propulsion is None and plant.applied is None
         plant.close()
+
+
+ACTUATORS = """
+actuators:
+  aileron: {limit: {value: 25.0, unit: deg}, time_constant: {value: 0.02, unit: s}}
+  elevator: {limit: {value: 25.0, unit: deg}, time_constant: {value: 0.02, unit: s},
+             rate_limit: {value: 200.0, unit: deg/s}}
+  rudder: {limit: {value: 25.0, unit: deg}}
+  thrust: {max: {value: 20.0, unit: N}}
+"""
+
+
+def _actuated(tmp_path, extra=ACTUATORS):
+    folder = tmp_path / "aerosonde_actuated"
+    folder.mkdir()
+    (folder / "coefficients.yaml").write_text(AEROSONDE.read_text() + extra)
+    return folder
+
+
+def test_surface_actuators_with_propulsion_on_both_plants(tmp_path, aircraft):
+    """An actuators section with the propulsion: the surfaces through their FCS actuators (the same
+    discrete model on both plants), the thrust command bounded by the thrust channel's range."""
+    from ptetc_fdm.aircraft.params import load_actuators, searching
+
+    p, pr, tr = aircraft
+    folder = _actuated(tmp_path)
+    act = load_actuators(folder / "coefficients.yaml")
+    surfaces = np.array([tr.surfaces_rad])
+    step = surfaces.copy()
+    step[0, 1] -= math.radians(5.0)
+    zero = np.zeros((1, 3))
+    applied = {}
+    with searching([tmp_path]):
+        for kind in ("analytic", "jsbsim"):
+            plant = make_plant(kind, p, 1, DT, aircraft=folder.name, actuators=act)
+            plant.reset(_level(1, 25.0, tr.alpha_rad), [tr.thrust_N], surfaces)
+            rows = []
+            for k in range(200):
+                plant.step(np.array([100.0]), step if k >= 10 else surfaces, zero, zero)
+                rows.append(plant.applied.copy())
+            applied[kind] = np.array(rows)[:, 0]
+            assert plant.throttle[0] < 1.0            # 100 N bounded to the channel's 20 N: within full throttle
+            plant.close()
+    a, j = applied["analytic"], applied["jsbsim"]
+    assert np.allclose(a[:, 0], 20.0, rtol=1e-9)                       # the bounded command, flown ideally
+    assert np.all(np.abs(j[120:, 0] - 20.0) < 0.3)                     # JSBSim's engine, spun up (~0.1 s)
+    de = np.radians(5.0)
+    assert abs(a[15, 2] - tr.surfaces_rad[1]) < 0.9 * de              # the lag: not there yet at 5 ms
+    # JSBSim takes a step's command in its last frame only (input_delay_steps = 1): 3 frames of the
+    # 200 deg/s rate limit apart at most
+    assert np.max(np.abs(a[:, 2] - j[:, 2])) < 3 * 0.25e-3 * math.radians(200.0) + 1e-6
+    assert a[-1, 2] == pytest.approx(j[-1, 2], abs=1e-5)
+    assert a[-1, 2] == pytest.approx(tr.surfaces_rad[1] - de, abs=1e-3)
+
+
+def test_thrust_dynamics_refused_with_propulsion(tmp_path):
+    from ptetc_fdm.aircraft.params import load_table
+    from ptetc_fdm.errors import ConfigError
+
+    extra = ACTUATORS.replace("thrust: {max: {value: 20.0, unit: N}}",
+                              "thrust: {max: {value: 20.0, unit: N}, time_constant: {value: 0.1, unit: s}}")
+    with pytest.raises(ConfigError) as info:
+        load_table(_actuated(tmp_path, extra) / "coefficients.yaml")
+    assert info.value.field == "actuators.thrust.time_constant"
