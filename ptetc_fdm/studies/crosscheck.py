@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from ptetc_fdm.aircraft.actuators import CHANNELS
-from ptetc_fdm.aircraft.params import coefficient_file, load_actuators, load_params
+from ptetc_fdm.aircraft.params import coefficient_file, load_actuators, load_extras, load_params
 from ptetc_fdm.scenario.inputs import sample_open_loop
 from ptetc_fdm.plants import OBS_NAMES, Plant
 from ptetc_fdm.plants.jsbsim import STANDARD_SUBSTEPS
@@ -182,10 +182,11 @@ def _plants(scenario: Scenario, jsbsim_options: dict, integrator: str = "rk4"):
     table = coefficient_file(scenario.aircraft)
     params = load_params(table, scenario.rate_convention)
     act = load_actuators(table)
+    extras = load_extras(table)         # (an aircraft with stall and propulsion: the cross-check is model error)
     n, dt = scenario.n_uav, scenario.dt_s
-    jsb = JSBSimPlant(params, n, dt, aircraft=scenario.aircraft, actuators=act, **jsbsim_options)
+    jsb = JSBSimPlant(params, n, dt, aircraft=scenario.aircraft, actuators=act, extras=extras, **jsbsim_options)
     kw = dict(integrator=integrator, substeps=jsb.substeps) if integrator == "jsbsim" else {}
-    return AnalyticPlant(params, n, dt, actuators=act, **kw), jsb
+    return AnalyticPlant(params, n, dt, actuators=act, propulsion=extras.propulsion, **kw), jsb
 
 
 def actuator_activity(applied: np.ndarray, actuators, dt: float) -> dict:
