@@ -81,7 +81,9 @@ class Actuators(NamedTuple):
         return {f: getattr(self, f)[j] for f in self._fields}
 
 
-def _entry(path, field, entry, unit, problems):
+def checked_entry(path, field, entry, unit, problems):
+    """The float of a ``{value, unit, source}`` entry with that unit; None (and the problem
+    appended to ``problems``) when it is not one (also the stall and propulsion sections')."""
     if not isinstance(entry, dict) or "value" not in entry:
         problems.append(ConfigError(path, field, "expected {value, unit, source}"))
         return None
@@ -112,7 +114,7 @@ def _channel(path, name, block, keys, problems) -> dict:
             if required:
                 problems.append(ConfigError(path, f"{field}.{key}", "missing"))
             continue
-        value = _entry(path, f"{field}.{key}", block[key], unit, problems)
+        value = checked_entry(path, f"{field}.{key}", block[key], unit, problems)
         if value is None:
             continue
         if value < 0.0 or (value == 0.0 and key in ("limit", "max", "rate_limit")):

@@ -36,7 +36,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ptetc_fdm.aircraft.actuators import _entry
+from ptetc_fdm.aircraft.actuators import checked_entry
 from ptetc_fdm.errors import ConfigError, raise_all
 
 SECTION = "propulsion"
@@ -157,7 +157,7 @@ def propulsion_from_table(path: Path | str, raw: dict) -> Propulsion | None:
         if key not in section:
             problems.append(ConfigError(path, f"{SECTION}.{key}", "missing"))
             continue
-        value = _entry(path, f"{SECTION}.{key}", section[key], unit, problems)
+        value = checked_entry(path, f"{SECTION}.{key}", section[key], unit, problems)
         if value is None:
             continue
         if key in _POSITIVE and not value > 0.0:

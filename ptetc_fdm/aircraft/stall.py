@@ -27,7 +27,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ptetc_fdm.aircraft.actuators import _entry
+from ptetc_fdm.aircraft.actuators import checked_entry
 from ptetc_fdm.errors import ConfigError, raise_all
 
 SECTION = "stall"
@@ -59,7 +59,7 @@ def stall_from_table(path: Path | str, raw: dict) -> Stall | None:
         if key not in section:
             problems.append(ConfigError(path, f"{SECTION}.{key}", "missing"))
             continue
-        got[key] = _entry(path, f"{SECTION}.{key}", section[key], unit, problems)
+        got[key] = checked_entry(path, f"{SECTION}.{key}", section[key], unit, problems)
     ranges = {"M": (0.0, math.inf, "> 0"), "alpha0": (0.0, 0.5 * math.pi, "in (0, pi/2)"),
               "e": (0.0, 1.0 + 1e-12, "in (0, 1]")}
     for key, (lo, hi, text) in ranges.items():
