@@ -21,6 +21,10 @@ The section (every entry ``{value, unit, source}``, like the rest of the table):
         rate_limit: {value: 5000.0, unit: N/s}    # optional
         delay: {value: 0.0, unit: s}              # optional
 
+With a ``propulsion`` section (docs/aerosonde.md) the thrust channel takes ``max`` and
+``reverse`` only: they bound the thrust command before it becomes a throttle, and the
+engine's own dynamics are its propeller's (JSBSim) rather than a lag or rate limit.
+
 Both plants fly these values through the same discrete model
 (:mod:`ptetc_fdm.plants.actuators`; on JSBSim the FCS components that
 :mod:`ptetc_fdm.aircraft.jsbsim_xml` writes from them).
@@ -77,7 +81,9 @@ class Actuators(NamedTuple):
         return {f: getattr(self, f)[j] for f in self._fields}
 
 
-def _entry(path, field, entry, unit, problems):
+def checked_entry(path, field, entry, unit, problems):
+    """The float of a ``{value, unit, source}`` entry with that unit; None (and the problem
+    appended to ``problems``) when it is not one (also the stall and propulsion sections')."""
     if not isinstance(entry, dict) or "value" not in entry:
         problems.append(ConfigError(path, field, "expected {value, unit, source}"))
         return None
@@ -108,7 +114,7 @@ def _channel(path, name, block, keys, problems) -> dict:
             if required:
                 problems.append(ConfigError(path, f"{field}.{key}", "missing"))
             continue
-        value = _entry(path, f"{field}.{key}", block[key], unit, problems)
+        value = checked_entry(path, f"{field}.{key}", block[key], unit, problems)
         if value is None:
             continue
         if value < 0.0 or (value == 0.0 and key in ("limit", "max", "rate_limit")):
@@ -142,6 +148,10 @@ def actuators_from_table(path: Path | str, raw: dict) -> Actuators | None:
         problems.append(ConfigError(path, f"{SECTION}.{key}", f"unknown channel; one of {list(CHANNELS)}"))
     got = {name: _channel(path, name, section.get(name), _THRUST_KEYS if name == "thrust" else _SURFACE_KEYS,
                           problems) for name in CHANNELS}
+    if raw.get("propulsion") is not None:
+        for key in sorted(set(got["thrust"]) - {"max", "reverse"}):
+            problems.append(ConfigError(path, f"{SECTION}.thrust.{key}", "not with a propulsion section: "
+                                        "the engine's dynamics are its propeller's (only max and reverse)"))
     raise_all(problems)
     th = got["thrust"]
     lo = (0.0 - th.get("reverse", 0.0),) + tuple(-got[s]["limit"] for s in SURFACE_CHANNELS)
