@@ -39,13 +39,20 @@ def _scenario(args):
     law = getattr(args, "law", None)
     if law is not None and scen.controller is not None:
         scen = scen.with_changes({"controller.law": law})
+    aircraft = getattr(args, "aircraft", None)
+    if aircraft is not None:        # before --set, so that a --set of the aircraft's own values applies to it
+        scen = _changed(scen, {"aircraft": aircraft}, "--aircraft")
     if not args.set:
         return scen
-    changes = parse_settings(args.set)
+    return _changed(scen, parse_settings(args.set), "--set")
+
+
+def _changed(scen, changes: dict, option: str):
+    """scen.with_changes, its errors naming the file and the option that made them."""
     try:
         return scen.with_changes(changes)
     except ConfigError as exc:
-        raise_all(ConfigError(f"{e.path} (with --set)", e.field, e.reason) for e in exc.errors)
+        raise_all(ConfigError(f"{e.path} (with {option})", e.field, e.reason) for e in exc.errors)
 
 
 def _crosscheck(args) -> int:
@@ -279,9 +286,10 @@ def _compare(args) -> int:
     from ptetc_fdm.studies.compare import REPORT_FILE, compare, format_claims
 
     scen, out, plants = _study(args, "comparison", "compare")
-    if args.set and args.resume:       # meta.json does not record the changes
-        raise ConfigError("--resume", "", "cannot tell earlier runs from runs with these --set changes")
-    report = compare(scen if args.set or args.law else args.scenario, out, jobs=args.jobs, environment=args.environment,
+    if (args.set or args.aircraft) and args.resume:       # meta.json does not record the changes
+        raise ConfigError("--resume", "", "cannot tell earlier runs from runs with these "
+                          + ("--set changes" if args.set else "--aircraft"))
+    report = compare(scen if args.set or args.law or args.aircraft else args.scenario, out, jobs=args.jobs, environment=args.environment,
                      plants=plants, progress=not args.quiet, report_only=args.report_only,
                      resume=args.resume)
     print(format_claims(report))
@@ -417,9 +425,15 @@ def _breaking(args) -> int:
     return 0
 
 
-def _aircraft_dir_option(p) -> None:
+def _aircraft_dir_option(p, aircraft: bool = True) -> None:
+    """--aircraft-dir, and (``aircraft``) --aircraft NAME: the scenario flown on another airframe."""
     p.add_argument("--aircraft-dir", action="append", default=[], metavar="DIR",
                    help="a folder of aircraft (<name>/coefficients.yaml), searched first; repeatable")
+    if aircraft:
+        p.add_argument("--aircraft", metavar="NAME",
+                       help="fly the scenario on this aircraft (as --set aircraft=NAME; e.g. aerosonde)")
+
+
 def _add_set(p) -> None:
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="change a scenario field: a dotted path (triggers.thrust_N.a_rel, "
@@ -561,6 +575,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no progress bar, no dashboard line")
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="change a field of every member (added to the sweep file's set:); repeatable")
+    p.add_argument("--aircraft", metavar="NAME",
+                   help="fly every member on this aircraft (as --set aircraft=NAME)")
     p.set_defaults(func=_sweep)
 
     p = sub.add_parser("validate", help="check a scenario file: every check of run and crosscheck, no flight")
@@ -582,7 +598,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="only this rate convention (default both)")
     p.add_argument("--dt", type=float, default=0.001, help="plant step for the integrator margins, s (default 0.001)")
     p.add_argument("--out", help="output folder for card.md, card.json, poles.png (default runs/aircraft-<name>)")
-    _aircraft_dir_option(p)
+    _aircraft_dir_option(p, aircraft=False)
     p.set_defaults(func=_aircraft)
 
     p = sub.add_parser("scenarios", help="list the scenario and sweep files shipped with the package "

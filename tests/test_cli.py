@@ -1,6 +1,8 @@
 """The command line: one-line argparse errors, --version, and `validate` making every check
 `run` makes (run refusing at the same points, before any run directory exists)."""
 
+from pathlib import Path
+
 import pytest
 import yaml
 
@@ -8,6 +10,7 @@ from ptetc_fdm import __version__
 from ptetc_fdm.cli import main
 
 PAPER = yaml.safe_load(open("scenarios/paper.yaml"))
+PAPER_PATH = Path("scenarios/paper.yaml").resolve()
 
 
 def variant(tmp_path, changes: dict, base=PAPER, name="s.yaml"):
@@ -277,3 +280,68 @@ def test_every_command_that_writes_refuses_an_unusable_out_as_run_does(tmp_path,
               "under a file": f"{f} is not a directory"}[kind]
     assert err == [f"ptetc: error: {out}: {reason}"]
     assert f.read_text() == "x" and list(real.iterdir()) == []
+
+
+_FLYING = {
+    "run": ["run", "scenarios/minimal.yaml", "--quiet"],
+    "validate": ["validate", "scenarios/minimal.yaml"],
+    "compare": ["compare", "scenarios/minimal.yaml", "--quiet"],
+    "ladder": ["ladder", "scenarios/minimal.yaml", "--quiet"],
+    "breaking": ["breaking", "scenarios/minimal.yaml", "--param", "triggers.thrust_N.a_rel", "--range", "0.1",
+                 "0.9", "--claim", "bands", "--quiet"],
+    "crosscheck": ["crosscheck", "scenarios/crosscheck.yaml", "--no-plots"],
+}
+
+
+@pytest.mark.parametrize("command", sorted(_FLYING))
+def test_aircraft_option_refuses_an_unknown_name_in_one_line(tmp_path, capsys, command):
+    """--aircraft NAME is --set aircraft=NAME: an unknown aircraft or a path is one line naming
+    the file, the option and the field, exit 2, nothing written."""
+    out = tmp_path / "out"
+    extra = [] if command == "validate" else ["--out", str(out)]
+    for name, reason in (("nosuch", "not found: no nosuch/coefficients.yaml"), ("../x", "not a path")):
+        assert main(_FLYING[command] + extra + ["--aircraft", name]) == 2
+        (line,) = errors(capsys)
+        assert f"(with --aircraft): aircraft: " in line and reason in line, line
+    assert not out.exists()
+
+
+def test_sweep_aircraft_option_refuses_an_unknown_name_and_an_aircraft_axis(tmp_path, capsys):
+    """sweep --aircraft is added to the file's set:; an unknown name is refused before any member
+    flies, and a set: path that is also an axis (the axis would replace it) is refused."""
+    out = tmp_path / "out"
+    assert main(["sweep", "scenarios/sweeps/thresholds.yaml", "--out", str(out), "--aircraft", "nosuch"]) == 2
+    (line,) = errors(capsys)
+    assert "set: aircraft: not found: no nosuch/coefficients.yaml" in line
+    sweep = tmp_path / "s.yaml"
+    sweep.write_text(f"name: s\nbase: {PAPER_PATH}\nset: {{aircraft: ptetc_uav}}\n"
+                     "axes:\n  - {path: aircraft, values: [ptetc_uav, ptetc_uav_actuated]}\n")
+    assert main(["sweep", str(sweep), "--out", str(out)]) == 2
+    (line,) = errors(capsys)
+    assert line.endswith("set: aircraft is also an axis (give it in one place)"), line
+    assert not out.exists()
+
+
+def test_aircraft_option_is_set_aircraft(tmp_path, capsys):
+    """The same scenario as --set aircraft=NAME (validate passes, run flies it: the same bytes),
+    and a --set after it still applies; compare --resume cannot tell runs on another aircraft."""
+    import argparse
+
+    from ptetc_fdm.cli import _scenario
+
+    ns = dict(scenario="scenarios/minimal.yaml", law=None)
+    a = _scenario(argparse.Namespace(**ns, aircraft="ptetc_uav_actuated", set=["duration_s=0.2"]))
+    b = _scenario(argparse.Namespace(**ns, aircraft=None, set=["aircraft=ptetc_uav_actuated", "duration_s=0.2"]))
+    assert a == b and a.aircraft == "ptetc_uav_actuated" and a.duration_s == 0.2
+    assert main(["validate", "scenarios/minimal.yaml", "--aircraft", "ptetc_uav_actuated"]) == 0
+    assert "OK for run" in capsys.readouterr().out
+    logs = []
+    for option in (["--aircraft", "ptetc_uav_actuated"], ["--set", "aircraft=ptetc_uav_actuated"]):
+        out = tmp_path / option[0].strip("-")
+        assert main(["run", "scenarios/minimal.yaml", "--set", "duration_s=0.05", "--out", str(out)] + option) == 0
+        logs.append((out / "log.csv").read_bytes())
+    assert logs[0] == logs[1]
+    assert b"Tx_applied_N" in logs[0].splitlines()[0]       # the actuated aircraft's columns
+    assert main(["compare", "scenarios/minimal.yaml", "--out", str(tmp_path / "c"), "--resume",
+                 "--aircraft", "ptetc_uav"]) == 2
+    assert errors(capsys) == ["ptetc: error: --resume: cannot tell earlier runs from runs with these --aircraft"]

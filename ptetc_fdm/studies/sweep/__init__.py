@@ -71,7 +71,7 @@ def cli_sweep(args) -> int:
 
 
 def _changes(args) -> dict:
-    """The sweep file's changes given by --set, --plants, --law and --members (spec.load)."""
+    """The sweep file's changes given by --set, --aircraft, --plants, --law and --members (spec.load)."""
     from ptetc_fdm.cli import _choices, parse_settings
     from ptetc_fdm.errors import ConfigError
     from ptetc_fdm.studies.sweep.spec import PLANTS
@@ -79,6 +79,8 @@ def _changes(args) -> dict:
     changes = {}
     if getattr(args, "set", None):
         changes["set"] = parse_settings(args.set)
+    if getattr(args, "aircraft", None) is not None:
+        changes["set"] = {"aircraft": args.aircraft, **changes.get("set", {})}
     if getattr(args, "plants", None):
         changes["plants"] = list(_choices("--plants", args.plants, PLANTS, "plant"))
     if getattr(args, "law", None):

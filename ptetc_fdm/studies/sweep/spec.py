@@ -188,6 +188,9 @@ class SweepFile(_Strict):
         twice = sorted({p for p in paths if paths.count(p) > 1})
         if twice:
             raise ValueError(f"axes: path given twice: {', '.join(twice)}")
+        both = sorted(set(paths) & set(self.set))
+        if both:        # the axis would replace the set: value at every point, silently
+            raise ValueError(f"set: {', '.join(both)} is also an axis (give it in one place)")
         return self
 
 
