@@ -345,3 +345,18 @@ def test_aircraft_option_is_set_aircraft(tmp_path, capsys):
     assert main(["compare", "scenarios/minimal.yaml", "--out", str(tmp_path / "c"), "--resume",
                  "--aircraft", "ptetc_uav"]) == 2
     assert errors(capsys) == ["ptetc: error: --resume: cannot tell earlier runs from runs with these --aircraft"]
+
+
+@pytest.mark.parametrize("command", ["validate", "run"])
+def test_a_reference_outside_the_aircraft_envelope_is_one_line(tmp_path, capsys, command):
+    """No trim at a commanded speed (the paper's 60 m/s on the Aerosonde): validate and run
+    alike, one line naming the file and reference.speed_mps, exit 2, nothing written."""
+    out = tmp_path / "out"
+    argv = [command, "scenarios/aerosonde.yaml", "--set", "reference.speed_mps=40"]
+    for i in range(3):          # bands that hold 40 m/s: the envelope is the one refusal
+        argv += ["--set", f"uavs.{i}.bands.speed_mps={{lower: 0.0, upper: 100.0}}"]
+    assert main(argv + ([] if command == "validate" else ["--out", str(out)])) == 2
+    (line,) = errors(capsys)
+    assert line.startswith("ptetc: error: scenarios/aerosonde.yaml: reference.speed_mps: commands 40 m/s at t = 0 s, "
+                           "outside the level-flight envelope of aerosonde (13.83 .. 32.6 m/s): no trim there"), line
+    assert not out.exists()

@@ -15,7 +15,8 @@ from typing import NamedTuple
 import numpy as np
 
 from ptetc_fdm.aircraft.limits import plausible_limits
-from ptetc_fdm.aircraft.params import AircraftParams, coefficient_file, load_actuators, load_params
+from ptetc_fdm.aircraft.params import (AircraftParams, coefficient_file, load_actuators, load_params,
+                                       load_propulsion)
 from ptetc_fdm.analysis.summary import KEPT_COLUMNS, write_summary
 from ptetc_fdm.control import gains as G
 from ptetc_fdm.control import laws as L
@@ -30,6 +31,7 @@ from ptetc_fdm.provenance import provenance
 from ptetc_fdm.sim.blocks import ForkedBlocks, InlineBlocks, can_fork, shared_array
 from ptetc_fdm.sim.record import (MAX_VALUE_BYTES, format_events, format_table, open_for_writing, read_back,
                                   write_table_csv)
+from ptetc_fdm.scenario.envelope import check_envelope
 from ptetc_fdm.scenario.references import AttitudeReference, SpeedReference, signal
 from ptetc_fdm.scenario.schema import DEG, Scenario, disturbance_error
 from ptetc_fdm.sim.effects import NETWORK_EVENT_COLUMNS, Effects, build_effects, network_events_bytes
@@ -284,6 +286,9 @@ def build(scenario: Scenario, plant: str | None = None, trigger: str | None = No
     ctrl_params = params if params is None or scenario.mismatch is None \
         else scenario.mismatch.controller_params(params)
     _attempt(problems, check_wind, scenario, plant or scenario.plant)
+    if params is not None:          # an aircraft with a propeller: the commanded speeds must trim
+        _attempt(problems, check_envelope, scenario, params, load_propulsion(coefficient_file(scenario.aircraft)),
+                 grid)
     inputs = RunInputs(scenario, grid)
     _, bands, refs = _attempt(problems, inputs, 0, min(grid.shape[0], BLOCK_STEPS)) or (None,) * 3  # block 1
     top = _attempt(problems, scenario.graph)
