@@ -359,7 +359,7 @@ def _aircraft(args) -> int:
     dt = _positive_option("--dt", args.dt)
     convs = (args.rate_convention,) if args.rate_convention else RATE_CONVENTIONS
     out = _out(args.out or Path("runs") / f"aircraft-{args.name}")
-    built = card.build(args.name, tuple(args.speed or card.DEFAULT_SPEEDS_MPS), convs, dt)
+    built = card.build(args.name, tuple(args.speed or card.default_speeds(args.name)), convs, dt)
     files = card.write(built, out)
     print(card.markdown(built), end="")
     print(f"wrote {', '.join(str(f) for f in files)}")
@@ -593,7 +593,8 @@ def build_parser() -> argparse.ArgumentParser:
                                         "integrator margins at given speeds")
     p.add_argument("name", nargs="?", default="ptetc_uav", help="aircraft name (default ptetc_uav)")
     p.add_argument("--speed", type=float, action="append", metavar="V",
-                   help="airspeed in m/s; repeatable (default 20, 30, 40, 50, 60)")
+                   help="airspeed in m/s; repeatable (default 20, 30, 40, 50, 60; with a propeller: the envelope's "
+                        "edges and every 5 m/s between)")
     p.add_argument("--rate-convention", choices=("per_rad_s", "nondimensional"),
                    help="only this rate convention (default both)")
     p.add_argument("--dt", type=float, default=0.001, help="plant step for the integrator margins, s (default 0.001)")

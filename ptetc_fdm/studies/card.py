@@ -19,12 +19,22 @@ import numpy as np
 
 from ptetc_fdm.aircraft import integrators, linear, trim
 from ptetc_fdm.aircraft.model import STATE_NAMES
-from ptetc_fdm.aircraft.params import RATE_CONVENTIONS, coefficient_file, load_params
+from ptetc_fdm.aircraft.params import RATE_CONVENTIONS, coefficient_file, load_params, load_propulsion
 from ptetc_fdm.errors import ConfigError
 
 DEFAULT_SPEEDS_MPS = (20.0, 30.0, 40.0, 50.0, 60.0)
 #: JSBSim rate integrators tabulated against substeps (how far each is "ok").
 ALTERNATIVES = ("euler", "ab2", "ab3")
+
+
+def default_speeds(aircraft: str) -> tuple[float, ...]:
+    """The card's speeds: DEFAULT_SPEEDS_MPS, or across the envelope of an aircraft with a
+    propeller (studies.card_book.default_speeds)."""
+    path = coefficient_file(aircraft)
+    if load_propulsion(path) is None:
+        return DEFAULT_SPEEDS_MPS
+    from ptetc_fdm.studies.card_book import default_speeds as envelope_speeds
+    return envelope_speeds(aircraft, load_params(path))
 
 
 def integrator_setups(dt: float) -> list[dict]:
@@ -76,8 +86,9 @@ def speed_limits(p, setups, dt: float) -> list[float]:
     return out
 
 
-def speed_entry(p, V: float, dt: float, jsbsim: bool = True) -> dict:
-    """Trim, modes, JSBSim comparison and integrator margins of one convention at V."""
+def speed_entry(p, V: float, dt: float, jsbsim: bool = True, propulsion=None) -> dict:
+    """Trim, modes, JSBSim comparison and integrator margins of one convention at V (with
+    a propeller: the trim's throttle too)."""
     entry: dict = {"V_mps": float(V)}
     try:
         t = trim.trim_level(p, V)
@@ -89,6 +100,9 @@ def speed_entry(p, V: float, dt: float, jsbsim: bool = True) -> dict:
                          "aileron_deg": math.degrees(t.surfaces_rad[0]),
                          "elevator_deg": math.degrees(t.surfaces_rad[1]),
                          "rudder_deg": math.degrees(t.surfaces_rad[2]), "residual": t.residual}
+        if propulsion is not None:
+            from ptetc_fdm.studies.card_book import throttle_entry
+            entry["trim"].update(throttle_entry(p, propulsion, V))
         a, b = linear.jacobians(p, t.state, t.thrust_N, t.surfaces_rad)
         entry["A"] = a.tolist()
         entry["B"] = b.tolist()
@@ -127,18 +141,27 @@ def build(aircraft: str = "ptetc_uav", speeds=DEFAULT_SPEEDS_MPS, conventions=RA
             "conventions": {}}
     setups = integrator_setups(dt)
     alternatives = [(m, n) for m in ALTERNATIVES for n in (1, 2, 4, 8)]
+    propulsion = load_propulsion(path)
     for conv in conventions:
         p = load_params(path, conv)
         limits = speed_limits(p, [(s["method"], s["substeps"]) for s in setups] + alternatives, dt)
         card["conventions"][conv] = {
             "lowest_level_speed_mps": trim.lowest_level_speed(p),
             "elevator_free_alpha_deg": math.degrees(trim.elevator_free_alpha(p)),
-            "speeds": [speed_entry(p, v, dt, jsbsim) for v in speeds],
+            "speeds": [speed_entry(p, v, dt, jsbsim, propulsion) for v in speeds],
             "speed_limits_mps": [{**s, "ok_up_to_mps": v} for s, v in zip(setups, limits)],
             "alternatives_ok_up_to_mps": dict(zip([f"{m} at dt/{n}" for m, n in alternatives],
                                                   limits[len(setups):])),
         }
     p0 = load_params(path, conventions[0])
+    if propulsion is not None:          # a propeller: the envelope, and the book and JSBSim's trim beside it
+        from ptetc_fdm.aircraft.envelope import speed_range
+        from ptetc_fdm.studies.card_book import comparison
+
+        card["envelope_mps"] = list(speed_range(p0, propulsion))
+        book = comparison(aircraft, load_params(path), jsbsim)
+        if book is not None:
+            card["book"] = book
     card["stability_limits"] = {m: integrators.real_stability_limit(m) for m in integrators.METHODS}
     card["elevator_free_speed_mps"] = _elevator_free_speed(p0)
     return card
@@ -189,13 +212,18 @@ def markdown(card: dict) -> str:
                 f"Lowest level-flight speed: {_fmt(c['lowest_level_speed_mps'])} m/s.", "",
                 "| V (m/s) | alpha (deg) | thrust (N) | aileron (deg) | elevator (deg) | rudder (deg) |",
                 "|---|---|---|---|---|---|"]
+        powered = "envelope_mps" in card
+        if powered:
+            out[-2:] = [out[-2] + " throttle |", out[-1] + "---|"]
         for s in c["speeds"]:
             if "trim" in s:
                 t = s["trim"]
                 out.append(f"| {s['V_mps']:g} | {t['alpha_deg']:.3f} | {t['thrust_N']:.1f} | {t['aileron_deg']:.3f} "
-                           f"| {t['elevator_deg']:.3f} | {t['rudder_deg']:.3f} |")
+                           f"| {t['elevator_deg']:.3f} | {t['rudder_deg']:.3f} |"
+                           + ((f" {t['throttle']:.4f} |" if "throttle" in t else f" beyond: {t['beyond']} |")
+                              if powered else ""))
             else:
-                out.append(f"| {s['V_mps']:g} | no trim: {s['no_trim']} | | | | |")
+                out.append(f"| {s['V_mps']:g} | no trim: {s['no_trim']} | | | | |" + (" |" if powered else ""))
         out += ["", "| V (m/s) | mode | eigenvalue (1/s) | wn (rad/s) | zeta | tau (s) |", "|---|---|---|---|---|---|"]
         for s in c["speeds"]:
             for m in s.get("modes", []):
@@ -218,6 +246,8 @@ def markdown(card: dict) -> str:
         alt = c["alternatives_ok_up_to_mps"]
         out += ["", "Other JSBSim rate integrators, ok up to (m/s): "
                 + ", ".join(f"{k} {_limit(v)}" for k, v in alt.items()) + "."]
+    from ptetc_fdm.studies.card_book import markdown as powered_lines
+    out += powered_lines(card)
     out += ["", "Real-axis stability limits of lambda h: "
             + ", ".join(f"{m} {v:.4g}" for m, v in card["stability_limits"].items()) + "."]
     return "\n".join(out) + "\n"

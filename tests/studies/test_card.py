@@ -37,3 +37,25 @@ def test_scenario_warning():
     assert card.scenario_warning(paper) is None
     line = card.scenario_warning(paper.with_changes({"dt_s": 0.004}))
     assert "\n" not in line and "analytic (rk4 at dt/1): unstable" in line and "jsbsim matched" in line
+
+
+def test_the_card_of_an_aircraft_with_a_propeller_has_its_throttle_envelope_and_book(tmp_path):
+    """aerosonde: the throttle of every trim, the envelope, the book's values beside ours,
+    and JSBSim's FGTrim, which does not trim the brushless motor's udot (docs/aircraft-card.md)."""
+    from ptetc_fdm.studies import card
+
+    built = card.build("aerosonde", (25.0, 34.0), ("nondimensional",), jsbsim=True)
+    lo, hi = built["envelope_mps"]
+    assert 13.5 < lo < 14.0 and 32.0 < hi < 33.0
+    at25, at34 = built["conventions"]["nondimensional"]["speeds"]
+    assert 0.7 < at25["trim"]["throttle"] < 0.8
+    assert "full throttle gives" in at34["trim"]["beyond"]
+    b = built["book"]
+    assert b["trim"]["book"]["throttle"] == 0.676775
+    assert b["trim"]["this project, the book's drag (C_D_p = 0)"]["throttle"] == pytest.approx(0.676775, abs=2e-6)
+    assert b["jsbsim"]["converged"] is False and b["jsbsim"]["message"].startswith("Trim Failed")
+    md = card.markdown(built)
+    assert "## Beside the book (Va = 25 m/s)" in md and "| throttle |" in md
+    assert card.default_speeds("aerosonde")[0] == pytest.approx(lo, abs=0.02)
+    assert card.default_speeds("ptetc_uav") == card.DEFAULT_SPEEDS_MPS
+    card.write(built, tmp_path)         # strict JSON (complex numbers as pairs)
