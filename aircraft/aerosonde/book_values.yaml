@@ -15,7 +15,7 @@
 # C_D_p = 0 and the elevator's signed drag (tests/aircraft/test_book.py):
 #     C_D = C_D_p + (C_L_0 + C_L_alpha alpha)^2 / (pi e AR) + C_D_delta_e delta_e
 # i.e. no parasitic drag: 0.95 N of thrust at 25 m/s, where this project's aerosonde (linear
-# C_D_0 = 0.043 on the analytic plant, C_D_p = C_D_0 in JSBSim's polar) needs ~9-11 N. Its
+# C_D_0 = 0.043 on the analytic plant, a polar meeting it at 25 m/s in JSBSim) needs 9.3 N. Its
 # throttle is therefore not comparable; alpha and elevator (lift and pitch moment) are.
 # Every number below is copied as printed there ("%f": six decimals); units are the book's SI.
 name: aerosonde
