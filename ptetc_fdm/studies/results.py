@@ -23,6 +23,9 @@ The runs, each in its own directory under OUT (the usual run directories):
     wind-*/, crosscheck-wind-*/
                       the wind study (studies/wind.py: claims per turbulence level, cross-check
                       under wind, turbulence spectra)
+    aerosonde/        the Aerosonde's card; scenarios/aerosonde.yaml, both plants, the paper's gains and
+                      the airframe's; `ptetc ladder scenarios/aerosonde_realistic.yaml --runs relative`
+                      (studies/aerosonde.py)
     sweep-*/          `ptetc sweep scenarios/sweeps/<name>.yaml` (SWEEPS), after the others, on a
                       LocalCluster of --jobs workers (members done are kept); sweep-laws/ is the
                       survival study of docs/laws.md (studies/laws.py)
@@ -52,6 +55,7 @@ from pathlib import Path
 
 from ptetc_fdm.errors import ConfigError
 from ptetc_fdm.studies import actuators as A
+from ptetc_fdm.studies import aerosonde as _aerosonde
 from ptetc_fdm.studies import breaking as B
 from ptetc_fdm.studies import compare as C
 from ptetc_fdm.studies import laws as _laws
@@ -143,6 +147,8 @@ def tasks(scenarios: Path, out: Path) -> list[tuple]:
     rest += [(B.study_task, (str(scenarios / "paper.yaml"), name, str(out / BREAKING_DIR / name)))
              for name in B.ACTUATOR_STUDIES]
     rest += R.tasks(scenarios, out / REALISTIC_DIR)
+    rest += [(_aerosonde.card_task, (str(out),))] + _aerosonde.tasks(scenarios, out)
+    rest += [(_aerosonde.ladder_task, (str(scenarios), str(out)))]
     return slow + rest + runs["networked"] + runs["funnel"] + _wind.tasks(scenarios, out, _crosscheck)
 
 
@@ -268,7 +274,8 @@ def collect(out: Path) -> dict:
             "actuator_limits": A.collect(out / LIMITS_DIR),
             "realistic": R.collect(out / REALISTIC_DIR),
             "network": network, "breaking": B.collect(out / BREAKING_DIR),
-            "wind": _wind.collect(out), "sweeps": sweeps, "laws": _laws.collect(out / f"sweep-{_laws.SWEEP}")}
+            "wind": _wind.collect(out), "sweeps": sweeps, "laws": _laws.collect(out / f"sweep-{_laws.SWEEP}"),
+            **_aerosonde.collect_all(out)}
 
 
 # ---------------------------------------------------------------- formatting
@@ -738,6 +745,7 @@ REGIONS = {
     "laws-survival": lambda data: _laws.table(data.get("laws")),
 }
 REGIONS.update(_wind.REGIONS)
+REGIONS.update(_aerosonde.REGIONS)
 FIGURES.update(_wind.FIGURES)
 
 

@@ -1,0 +1,52 @@
+"""The Aerosonde mission study (studies/aerosonde.py): the gains of the procedure, the claim
+of docs/aerosonde-mission.md about the rate loop's margin, and the regions."""
+
+import math
+
+import pytest
+
+from ptetc_fdm import api
+from ptetc_fdm.scenario import schema
+from ptetc_fdm.studies import aerosonde as A
+
+SCENARIO = schema.load("scenarios/aerosonde.yaml")
+
+
+def test_a_loop_gain_inverts_the_prescribed_time_rate():
+    c = SCENARIO.controller.constants
+    assert A.loop_gain(2.0 * math.pi / (c.mu * c.Tc_s), c.mu, c.Tc_s) == pytest.approx(1.0)
+
+
+def test_the_airframe_gains_follow_the_card():
+    w = A.loop_bandwidths()
+    roll, pitch, yaw = w["airframe"]
+    assert roll > pitch > yaw > 0.0                   # roll subsidence, short period, dutch roll
+    g = A.airframe_gains(SCENARIO)
+    c = SCENARIO.controller.constants
+    assert g["controller.gains.k31"][0][0] == pytest.approx(A.loop_gain(16.0 * roll, c.mu, c.Tc_s), abs=1e-3)
+    assert g["controller.gains.k21"][0][2] == pytest.approx(A.loop_gain(yaw / 4.0, c.mu, c.Tc_s), abs=1e-3)
+    assert 0.0 < g["controller.gains.k11"] == g["controller.gains.k12"] < 1.0
+    assert len(g["controller.gains.k31"]) == SCENARIO.n_uav and g["controller.switches"] == []
+
+
+@pytest.mark.parametrize("margin,stops_by", [(1.0, 0.12), (4.0, 0.25), (16.0, None)])
+def test_the_rate_loop_needs_its_margin(monkeypatch, margin, stops_by):
+    """docs/aerosonde-mission.md: at 1 and 4 times the airframe's rate modes UAV 1's pitch
+    leaves its band (0.08 s, 0.20 s); at 16 times the run flies on."""
+    monkeypatch.setattr(A, "RATE_MARGIN", margin)
+    sc = SCENARIO.with_changes({**A.airframe_gains(SCENARIO), "duration_s": 0.3})
+    res = api.simulate(sc, plant="analytic")
+    if stops_by is None:
+        assert res.completed
+    else:
+        assert not res.completed and "UAV 1: pitch" in res.meta["stop_reason"]
+        assert res.log["t_s"].max() < stops_by
+
+
+def test_the_regions_say_what_is_missing(tmp_path):
+    data = A.collect_all(tmp_path)
+    assert set(data) == {"aerosonde", "aerosonde_gains", "aerosonde_ladder", "aerosonde_card"}
+    table = A.region_mission(data)
+    assert table.count("| missing |") == 4
+    assert A.region_ladder(data) == "(not flown: `make results`)"
+    assert A.region_gains(data) == A.region_card(data) == "(not computed: `make results`)"
