@@ -223,12 +223,20 @@ def region_card(data: dict) -> str:
 
 
 def collect_all(out: Path) -> dict:
-    """What the study's regions quote: {aerosonde, aerosonde_gains, aerosonde_ladder}."""
+    """What the study's regions quote: the runs, the gains, the ladder (its verdicts and how each
+    rung's run ended) and the card."""
     import json
+
+    from ptetc_fdm.studies.ladder import RUNGS
 
     d = Path(out) / DIR
     read = lambda f: json.loads(f.read_text()) if f.is_file() else None     # noqa: E731
-    return {"aerosonde": collect(out), "aerosonde_gains": read(d / "gains.json"),
+    runs = {}
+    for folder, _, _ in RUNGS:
+        rep = read(d / "ladder" / folder / "report.json")
+        if rep is not None:
+            runs[folder] = {r["plant"]: {"status": r["status"], "message": r["message"]} for r in rep["runs"]}
+    return {"aerosonde": collect(out), "aerosonde_gains": read(d / "gains.json"), "aerosonde_ladder_runs": runs,
             "aerosonde_ladder": read(d / "ladder" / "ladder.json"), "aerosonde_card": read(d / "card" / "card.json")}
 
 
@@ -244,8 +252,21 @@ def region_ladder(data: dict) -> str:
     for k, c in enumerate(rungs[0]["claims"][plants[0]]):
         lines.append("| " + " | ".join([c["claim"]] + [r["claims"][p][k]["verdict"] for r in rungs for p in plants])
                      + " |")
-    notes = [f"- {r['title']}: not in the scenario: {', '.join(r['absent'])} (the rung below, not flown again)"
-             for r in rungs if r.get("absent")]
+    from ptetc_fdm.studies.ladder import RUNGS
+
+    runs = data.get("aerosonde_ladder_runs") or {}
+    outcome = ["how the relative run ended"] + [
+        (lambda x: x["status"] + (f": {x['message']}" if x["message"] else ""))(
+            runs.get(r["rung"], {}).get(p, {"status": "-", "message": ""})) for r in rungs for p in plants]
+    lines.append("| " + " | ".join(outcome) + " |")
+
+    keeps = {folder: set(keep) for folder, _, keep in RUNGS}
+    notes, below = [], set()
+    for r in rungs:                     # a rung whose added effect is absent repeats the one below
+        added, below = keeps[r["rung"]] - below, keeps[r["rung"]]
+        if added and added <= set(r.get("absent", ())):
+            notes.append(f"- {r['title']}: {', '.join(sorted(added))} not in the scenario: the rung below, "
+                         "not flown again")
     return "\n".join(lines + ([""] + notes if notes else []))
 
 

@@ -296,8 +296,25 @@ def load(path: str | Path, changes: dict | None = None) -> Sweep:
         except ValueError as exc:
             raise ConfigError(src, f"axes[{i}].range", str(exc)) from None
         for v in values:
-            _changed(base, {axis.path: v}, src, f"axes[{i}] ({axis.path})")
+            changed = _changed(base, {axis.path: v}, src, f"axes[{i}] ({axis.path})")
+            if axis.path == "aircraft":         # each airframe's envelope, before any member flies
+                _envelope(changed, src, f"axes[{i}] ({axis.path} = {v})")
+    if "aircraft" in spec.set:
+        _envelope(base, src, "set: aircraft")
     return sweep
+
+
+def _envelope(scen: Scenario, src: str, where: str) -> None:
+    """runner.build's envelope check (scenario.envelope) of one member's aircraft."""
+    from ptetc_fdm.aircraft.params import coefficient_file, load_params, load_propulsion
+    from ptetc_fdm.scenario.envelope import check_envelope
+
+    path = coefficient_file(scen.aircraft)
+    try:
+        check_envelope(scen, load_params(path, scen.rate_convention), load_propulsion(path),
+                       np.arange(scen.n_steps) * scen.dt_s)
+    except ConfigError as exc:
+        raise_all(ConfigError(src, f"{where}: {e.field}", e.reason) for e in exc.errors)
 
 
 def _is_sweep_file(path: Path) -> bool:

@@ -284,3 +284,23 @@ def test_sigterm_stops_the_sweep_with_143_and_keeps_the_records(tmp_path, capsys
     table = pd.read_csv(out / "members.csv")
     assert 1 <= (table["status"] == "completed").sum() < 6
     assert set(table["status"]) <= {"completed", "not run"}
+
+
+def test_aircraft_is_an_axis_and_each_airframe_flies(tmp_path, in_process, capsys):
+    """axes: {path: aircraft, values: [ptetc_uav_actuated, aerosonde]}: one member each, both
+    fly the Aerosonde mission's first steps; an airframe whose envelope the base's reference
+    leaves is refused in one line before any member flies."""
+    base = str(ROOT / "scenarios" / "aerosonde.yaml")
+    path = sweep_file(tmp_path, base=base, triggers=["relative"], members={"count": 1},
+                      axes=[{"path": "aircraft", "values": ["ptetc_uav_actuated", "aerosonde"]}],
+                      set={"duration_s": 0.05})
+    counts = engine.run(spec.load(path), tmp_path / "out", progress=False)
+    assert counts["members"] == counts["completed"] == 2
+    table = pd.read_csv(tmp_path / "out" / "members.csv")
+    assert sorted(table["aircraft"]) == ["aerosonde", "ptetc_uav_actuated"]
+    bad = sweep_file(tmp_path / "bad", base=PAPER, set={}, members={"count": 1},
+                     axes=[{"path": "aircraft", "values": ["ptetc_uav", "aerosonde"]}])
+    assert main(["sweep", str(bad), "--out", str(tmp_path / "bad-out")]) == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert ": axes[0] (aircraft = aerosonde): reference.speed_mps: commands " in line
+    assert "outside the level-flight envelope of aerosonde" in line and not (tmp_path / "bad-out").exists()
