@@ -26,6 +26,7 @@ The runs, each in its own directory under OUT (the usual run directories):
     aerosonde/        the Aerosonde's card; scenarios/aerosonde.yaml, both plants, the paper's gains and
                       the airframe's; `ptetc ladder scenarios/aerosonde_realistic.yaml --runs relative`
                       (studies/aerosonde.py)
+    modelerror/       the Aerosonde's open-loop model error, twin against JSBSim (studies/modelerror.py)
     sweep-*/          `ptetc sweep scenarios/sweeps/<name>.yaml` (SWEEPS), after the others, on a
                       LocalCluster of --jobs workers (members done are kept); sweep-laws/ is the
                       survival study of docs/laws.md (studies/laws.py)
@@ -59,6 +60,7 @@ from ptetc_fdm.studies import aerosonde as _aerosonde
 from ptetc_fdm.studies import breaking as B
 from ptetc_fdm.studies import compare as C
 from ptetc_fdm.studies import laws as _laws
+from ptetc_fdm.studies import modelerror as _modelerror
 from ptetc_fdm.studies import realistic as R
 from ptetc_fdm.studies import stress as S
 from ptetc_fdm.studies import wind as _wind
@@ -88,7 +90,9 @@ REALISTIC_DIR = "realistic"
 #: Figures of the docs (--figures DIR): file name -> its source under OUT.
 FIGURES = {"paper_jsbsim_errors.png": "paper-matched/figures/fig3_errors_jsbsim.png",
            "funnel_analytic_states.png": "funnel/figures/fig3_states_analytic.png",
-           "aircraft_poles.png": "aircraft/poles.png"}
+           "aircraft_poles.png": "aircraft/poles.png",
+           "aerosonde_modelerror.png": "modelerror/modelerror.png"}
+MODELERROR_DIR = "modelerror"
 PLANT_LABEL = {("analytic", "analytic"): "analytic", ("jsbsim", "matched"): "JSBSim matched",
                ("jsbsim", "standard"): "JSBSim standard"}
 VAR_NAME = {"V": "speed", "phi": "roll", "theta": "pitch", "psi": "yaw"}
@@ -149,6 +153,7 @@ def tasks(scenarios: Path, out: Path) -> list[tuple]:
     rest += R.tasks(scenarios, out / REALISTIC_DIR)
     rest += [(_aerosonde.card_task, (str(out),))] + _aerosonde.tasks(scenarios, out)
     rest += [(_aerosonde.ladder_task, (str(scenarios), str(out)))]
+    rest += [(_modelerror.task, (str(out / MODELERROR_DIR),))]
     return slow + rest + runs["networked"] + runs["funnel"] + _wind.tasks(scenarios, out, _crosscheck)
 
 
@@ -275,7 +280,7 @@ def collect(out: Path) -> dict:
             "realistic": R.collect(out / REALISTIC_DIR),
             "network": network, "breaking": B.collect(out / BREAKING_DIR),
             "wind": _wind.collect(out), "sweeps": sweeps, "laws": _laws.collect(out / f"sweep-{_laws.SWEEP}"),
-            **_aerosonde.collect_all(out)}
+            "modelerror": _modelerror.collect(out / MODELERROR_DIR), **_aerosonde.collect_all(out)}
 
 
 # ---------------------------------------------------------------- formatting
@@ -743,6 +748,7 @@ REGIONS = {
     "sweep-thresholds": region_sweep_thresholds,
     "realistic": region_realistic,
     "laws-survival": lambda data: _laws.table(data.get("laws")),
+    "aerosonde-modelerror": lambda data: _modelerror.table_markdown(data.get("modelerror")),
 }
 REGIONS.update(_wind.REGIONS)
 REGIONS.update(_aerosonde.REGIONS)
