@@ -236,7 +236,10 @@ def collect_all(out: Path) -> dict:
         rep = read(d / "ladder" / folder / "report.json")
         if rep is not None:
             runs[folder] = {r["plant"]: {"status": r["status"], "message": r["message"]} for r in rep["runs"]}
+    from ptetc_fdm.studies import laws
+
     return {"aerosonde": collect(out), "aerosonde_gains": read(d / "gains.json"), "aerosonde_ladder_runs": runs,
+            "aerosonde_survival": laws.collect(Path(out) / f"sweep-{SURVIVAL_SWEEP}"),
             "aerosonde_ladder": read(d / "ladder" / "ladder.json"), "aerosonde_card": read(d / "card" / "card.json")}
 
 
@@ -270,12 +273,40 @@ def region_ladder(data: dict) -> str:
     return "\n".join(lines + ([""] + notes if notes else []))
 
 
-REGIONS = {"aerosonde-mission": region_mission, "aerosonde-gains": region_gains, "aerosonde-ladder": region_ladder,
+SURVIVAL_SWEEP = "laws-aerosonde"
+
+
+def survival_task(scenarios: str, out: str, jobs: int = 1) -> dict:
+    """`ptetc sweep scenarios/sweeps/laws-aerosonde.yaml` into OUT/sweep-laws-aerosonde (the
+    reduced survival study); never raises."""
+    from ptetc_fdm.studies.sweep import engine, report, spec
+
+    d = Path(out) / f"sweep-{SURVIVAL_SWEEP}"
+    res = {"dir": str(d), "status": "completed", "message": ""}
+    try:
+        engine.run(spec.load(Path(scenarios) / "sweeps" / f"{SURVIVAL_SWEEP}.yaml"), d, workers=jobs, progress=False)
+        report.write_report(d)
+    except Exception as exc:  # noqa: BLE001 - reported, the other tasks go on
+        res["status"], res["message"] = "failed", f"{type(exc).__name__}: {exc}"
+    return res
+
+
+def region_survival(data: dict) -> str:
+    """docs/laws.md's survival table of the reduced sweep on the Aerosonde."""
+    from ptetc_fdm.studies import laws
+
+    rows = data.get("aerosonde_survival")
+    return laws.table(rows).replace("(not flown: `make results` flies scenarios/sweeps/laws.yaml)",
+                                    f"(not flown: `make results` flies scenarios/sweeps/{SURVIVAL_SWEEP}.yaml)")
+
+
+REGIONS = {"aerosonde-survival": region_survival, "aerosonde-mission": region_mission, "aerosonde-gains": region_gains, "aerosonde-ladder": region_ladder,
            "aerosonde-card": region_card}
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Fly the study (the card, the four runs, ``--jobs`` at a time, and the ladder) into OUT/aerosonde and
+    """Fly the study (the card, the four runs, ``--jobs`` at a time, the ladder, then the reduced
+    survival sweep on ``--jobs`` workers) into OUT/aerosonde and OUT/sweep-laws-aerosonde, and
     rewrite the aerosonde-* regions of the markdown files given; ``gains``: print the --set
     options of the airframe's gains."""
     import argparse
@@ -302,6 +333,8 @@ def main(argv: list[str] | None = None) -> int:
             for fut in [pool.submit(fn, *a) for fn, a in todo]:
                 r = fut.result()
                 print(f"{r['dir']}: {r['status']}" + (f" ({r['message']})" if r["message"] else ""), flush=True)
+        r = survival_task(args.scenarios, str(out), args.jobs)
+        print(f"{r['dir']}: {r['status']}" + (f" ({r['message']})" if r["message"] else ""), flush=True)
     data = collect_all(out)
     rendered = {name: fn(data) for name, fn in REGIONS.items()}
     for f in args.files:

@@ -85,7 +85,7 @@ LIMITS_DIR = "actuators"
 BREAKING_DIR = "breaking"
 #: Sweeps (docs/sweeps.md): name -> sweep file under the scenarios folder.
 SWEEPS = {"paper-ensemble": "sweeps/paper-ensemble.yaml", "thresholds": "sweeps/thresholds.yaml",
-          "laws": "sweeps/laws.yaml"}
+          "laws": "sweeps/laws.yaml", "laws-aerosonde": "sweeps/laws-aerosonde.yaml"}
 REALISTIC_DIR = "realistic"
 #: Figures of the docs (--figures DIR): file name -> its source under OUT.
 FIGURES = {"paper_jsbsim_errors.png": "paper-matched/figures/fig3_errors_jsbsim.png",

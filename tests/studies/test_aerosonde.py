@@ -45,7 +45,9 @@ def test_the_rate_loop_needs_its_margin(monkeypatch, margin, stops_by):
 
 def test_the_regions_say_what_is_missing(tmp_path):
     data = A.collect_all(tmp_path)
-    assert set(data) == {"aerosonde", "aerosonde_gains", "aerosonde_ladder", "aerosonde_ladder_runs", "aerosonde_card"}
+    assert set(data) == {"aerosonde", "aerosonde_gains", "aerosonde_ladder", "aerosonde_ladder_runs", "aerosonde_card",
+                         "aerosonde_survival"}
+    assert "laws-aerosonde.yaml" in A.region_survival(data)
     table = A.region_mission(data)
     assert table.count("| missing |") == 4
     assert A.region_ladder(data) == "(not flown: `make results`)"
