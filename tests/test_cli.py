@@ -342,6 +342,7 @@ def test_aircraft_option_is_set_aircraft(tmp_path, capsys):
         logs.append((out / "log.csv").read_bytes())
     assert logs[0] == logs[1]
     assert b"Tx_applied_N" in logs[0].splitlines()[0]       # the actuated aircraft's columns
+    capsys.readouterr()                 # (the runs' output: a first run's compile notice on stderr)
     assert main(["compare", "scenarios/minimal.yaml", "--out", str(tmp_path / "c"), "--resume",
                  "--aircraft", "ptetc_uav"]) == 2
     assert errors(capsys) == ["ptetc: error: --resume: cannot tell earlier runs from runs with these --aircraft"]
