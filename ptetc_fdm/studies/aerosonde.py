@@ -240,6 +240,7 @@ def collect_all(out: Path) -> dict:
 
     return {"aerosonde": collect(out), "aerosonde_gains": read(d / "gains.json"), "aerosonde_ladder_runs": runs,
             "aerosonde_survival": laws.collect(Path(out) / f"sweep-{SURVIVAL_SWEEP}"),
+            "aerosonde_ensemble": ensemble_rows(Path(out)),
             "aerosonde_ladder": read(d / "ladder" / "ladder.json"), "aerosonde_card": read(d / "card" / "card.json")}
 
 
@@ -291,6 +292,71 @@ def survival_task(scenarios: str, out: str, jobs: int = 1) -> dict:
     return res
 
 
+ENSEMBLE_SWEEP = "aerosonde-ensemble"
+
+
+def ensemble_task(scenarios: str, out: str, gains: str, jobs: int = 1) -> dict:
+    """The ensemble sweep (scenarios/sweeps/aerosonde-ensemble.yaml) with ``gains`` (GAINS)
+    into OUT/sweep-aerosonde-ensemble-<gains>; never raises."""
+    from ptetc_fdm.scenario import schema
+    from ptetc_fdm.studies.sweep import engine, spec
+
+    d = Path(out) / f"sweep-{ENSEMBLE_SWEEP}-{gains}"
+    res = {"dir": str(d), "status": "completed", "message": ""}
+    try:
+        sc = schema.load(Path(scenarios) / SCENARIO)
+        changes = {"set": airframe_gains(sc)} if gains == "airframe" else None
+        engine.run(spec.load(Path(scenarios) / "sweeps" / f"{ENSEMBLE_SWEEP}.yaml", changes), d, workers=jobs,
+                   progress=False)
+    except Exception as exc:  # noqa: BLE001 - reported, the other tasks go on
+        res["status"], res["message"] = "failed", f"{type(exc).__name__}: {exc}"
+    return res
+
+
+def ensemble_rows(out: Path) -> dict | None:
+    """{<plant>-<gains>: {members, completed, events: {thrust, surfaces}, after_Tc: {m/s, deg}}}
+    over each ensemble's members (events and errors of the completed ones), None if not flown."""
+    from ptetc_fdm.studies import laws
+    from ptetc_fdm.studies.sweep import table as T
+
+    rows = {}
+    for g in GAINS:
+        try:
+            frame = T.read(Path(out) / f"sweep-{ENSEMBLE_SWEEP}-{g}")
+        except Exception:  # noqa: BLE001 - not flown (or damaged): the region says so
+            continue
+        for plant, grp in frame.groupby("plant", sort=False):
+            done = grp[grp["status"] == "completed"]
+            rows[f"{plant}-{g}"] = {
+                "members": len(grp), "completed": len(done),
+                "events": {ch: laws._estimate(done[f"team.events.{ch}"]) for ch in ("thrust", "surfaces")},
+                "after_Tc": {"m/s": laws._estimate(done["team.max_abs_error_after_Tc_mps"]),
+                             "deg": laws._estimate(done["team.max_abs_error_after_Tc_deg"])}}
+    return rows or None
+
+
+def region_ensemble(data: dict) -> str:
+    """The ensembles beside the single runs: completed members, team events and errors after Tc."""
+    from ptetc_fdm.studies import laws
+
+    rows = data.get("aerosonde_ensemble")
+    if not rows:
+        return f"(not flown: `make results` flies scenarios/sweeps/{ENSEMBLE_SWEEP}.yaml)"
+    head = ["plant", "gains", "completed", "team events, thrust: mean [95 % CI] (range)", "team events, surfaces",
+            "max V error after Tc [m/s]", "max attitude error after Tc [deg]"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for g in GAINS:
+        for plant in PLANTS:
+            r = rows.get(f"{plant}-{g}")
+            if r is None:
+                continue
+            lines.append("| " + " | ".join([
+                plant, g, f"{r['completed']} / {r['members']}", laws._ci(r["events"]["thrust"], ".0f"),
+                laws._ci(r["events"]["surfaces"], ".0f"), laws._ci(r["after_Tc"]["m/s"], ".3g"),
+                laws._ci(r["after_Tc"]["deg"], ".3g")]) + " |")
+    return "\n".join(lines)
+
+
 def region_survival(data: dict) -> str:
     """docs/laws.md's survival table of the reduced sweep on the Aerosonde."""
     from ptetc_fdm.studies import laws
@@ -300,13 +366,14 @@ def region_survival(data: dict) -> str:
                                     f"(not flown: `make results` flies scenarios/sweeps/{SURVIVAL_SWEEP}.yaml)")
 
 
-REGIONS = {"aerosonde-survival": region_survival, "aerosonde-mission": region_mission, "aerosonde-gains": region_gains, "aerosonde-ladder": region_ladder,
+REGIONS = {"aerosonde-ensemble": region_ensemble, "aerosonde-survival": region_survival, "aerosonde-mission": region_mission, "aerosonde-gains": region_gains, "aerosonde-ladder": region_ladder,
            "aerosonde-card": region_card}
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Fly the study (the card, the four runs, ``--jobs`` at a time, the ladder, then the reduced
-    survival sweep on ``--jobs`` workers) into OUT/aerosonde and OUT/sweep-laws-aerosonde, and
+    """Fly the study (the card, the four runs, ``--jobs`` at a time, the ladder, then the two
+    ensembles and the reduced survival sweep on ``--jobs`` workers) into OUT/aerosonde and
+    OUT/sweep-*, and
     rewrite the aerosonde-* regions of the markdown files given; ``gains``: print the --set
     options of the airframe's gains."""
     import argparse
@@ -333,8 +400,9 @@ def main(argv: list[str] | None = None) -> int:
             for fut in [pool.submit(fn, *a) for fn, a in todo]:
                 r = fut.result()
                 print(f"{r['dir']}: {r['status']}" + (f" ({r['message']})" if r["message"] else ""), flush=True)
-        r = survival_task(args.scenarios, str(out), args.jobs)
-        print(f"{r['dir']}: {r['status']}" + (f" ({r['message']})" if r["message"] else ""), flush=True)
+        for r in [ensemble_task(args.scenarios, str(out), g, args.jobs) for g in GAINS] + [
+                survival_task(args.scenarios, str(out), args.jobs)]:
+            print(f"{r['dir']}: {r['status']}" + (f" ({r['message']})" if r["message"] else ""), flush=True)
     data = collect_all(out)
     rendered = {name: fn(data) for name, fn in REGIONS.items()}
     for f in args.files:

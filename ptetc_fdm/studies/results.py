@@ -194,6 +194,9 @@ def run_sweeps(scenarios: Path, out: Path, jobs: int = 2) -> None:
         counts = engine.run(spec.load(scenarios / file), out / f"sweep-{name}", workers=jobs, progress=False)
         report.write_report(out / f"sweep-{name}")
         print(f"[{time.perf_counter() - t0:.0f} s] {out}/sweep-{name}: {counts}", flush=True)
+    for gains in _aerosonde.GAINS:          # the Aerosonde mission's ensembles (studies/aerosonde.py)
+        res = _aerosonde.ensemble_task(str(scenarios), str(out), gains, jobs)
+        print(f"{res['dir']}: {res['status']}" + (f" ({res['message']})" if res["message"] else ""), flush=True)
 
 
 # ---------------------------------------------------------------- results.json

@@ -46,9 +46,35 @@ def test_the_rate_loop_needs_its_margin(monkeypatch, margin, stops_by):
 def test_the_regions_say_what_is_missing(tmp_path):
     data = A.collect_all(tmp_path)
     assert set(data) == {"aerosonde", "aerosonde_gains", "aerosonde_ladder", "aerosonde_ladder_runs", "aerosonde_card",
-                         "aerosonde_survival"}
+                         "aerosonde_survival", "aerosonde_ensemble"}
+    assert "aerosonde-ensemble.yaml" in A.region_ensemble(data)
     assert "laws-aerosonde.yaml" in A.region_survival(data)
     table = A.region_mission(data)
     assert table.count("| missing |") == 4
     assert A.region_ladder(data) == "(not flown: `make results`)"
     assert A.region_gains(data) == A.region_card(data) == "(not computed: `make results`)"
+
+
+def test_the_ensemble_region_reads_a_flown_ensemble(tmp_path, monkeypatch):
+    """Two members of 0.05 s on the analytic plant (in this process), rendered: completed
+    counts and mean [CI] (range) of the team's events."""
+    from distributed import Client, LocalCluster
+
+    from ptetc_fdm.studies.sweep import engine
+
+    def client(workers, scheduler):
+        cluster = LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None)
+        return Client(cluster), cluster
+    monkeypatch.setattr(engine, "_client", client)
+    sweeps = tmp_path / "scenarios" / "sweeps"
+    sweeps.mkdir(parents=True)
+    (tmp_path / "scenarios" / "aerosonde.yaml").write_text(open("scenarios/aerosonde.yaml").read())
+    text = open("scenarios/sweeps/aerosonde-ensemble.yaml").read()
+    text = text.replace("plants: [analytic, jsbsim]", "plants: [analytic]\nset: {duration_s: 0.05}")
+    (sweeps / "aerosonde-ensemble.yaml").write_text(text.replace("count: 4", "count: 2"))
+    res = A.ensemble_task(str(tmp_path / "scenarios"), str(tmp_path / "out"), "paper")
+    assert res["status"] == "completed", res
+    rows = A.ensemble_rows(tmp_path / "out")
+    assert set(rows) == {"analytic-paper"} and rows["analytic-paper"]["completed"] == 2
+    line = A.region_ensemble({"aerosonde_ensemble": rows}).splitlines()[2]
+    assert line.startswith("| analytic | paper | 2 / 2 | ") and "n = 2)" in line
