@@ -12,9 +12,8 @@ omega needs k = omega mu Tc / (2 pi). The bandwidths:
   (yaw);
 - rate loop (k31 = k32): RATE_MARGIN = 16 times those rate modes, 64 times the attitude
   loop. Measured on the analytic plant (docs/aerosonde-mission.md): at 1 times the modes
-  UAV 1's pitch leaves its band at 0.08 s, at 4 times at 0.20 s, at 16 times the run flies:
-  the law's cross term and filtered derivatives need a rate loop far faster than the
-  airframe (k31 then equals the mode's rate in 1/s, the size of the paper's 5 ... 55);
+  UAV 1's pitch leaves its band at 0.050 s, at 4 times at 0.203 s, at 16 times the run flies
+  (k31 then equals the mode's rate in 1/s, the size of the paper's 5 ... 55);
 - speed loop (k11 = k12): the acceleration the propeller has to spare at cruise, (full
   throttle thrust - trim thrust) / m, spent on a 1 m/s error: omega = that / (1 m/s).
 

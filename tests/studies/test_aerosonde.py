@@ -29,18 +29,18 @@ def test_the_airframe_gains_follow_the_card():
     assert len(g["controller.gains.k31"]) == SCENARIO.n_uav and g["controller.switches"] == []
 
 
-@pytest.mark.parametrize("margin,stops_by", [(1.0, 0.12), (4.0, 0.25), (16.0, None)])
-def test_the_rate_loop_needs_its_margin(monkeypatch, margin, stops_by):
+@pytest.mark.parametrize("margin,stops_at", [(1.0, 0.050), (4.0, 0.203), (16.0, None)])
+def test_the_rate_loop_needs_its_margin(monkeypatch, margin, stops_at):
     """docs/aerosonde-mission.md: at 1 and 4 times the airframe's rate modes UAV 1's pitch
-    leaves its band (0.08 s, 0.20 s); at 16 times the run flies on."""
+    leaves its band (at 0.050 s, 0.203 s); at 16 times the run flies on."""
     monkeypatch.setattr(A, "RATE_MARGIN", margin)
     sc = SCENARIO.with_changes({**A.airframe_gains(SCENARIO), "duration_s": 0.3})
     res = api.simulate(sc, plant="analytic")
-    if stops_by is None:
+    if stops_at is None:
         assert res.completed
     else:
         assert not res.completed and "UAV 1: pitch" in res.meta["stop_reason"]
-        assert res.log["t_s"].max() < stops_by
+        assert abs(res.log["t_s"].max() - stops_at) < 0.01     # (a step or two either way on other arithmetic)
 
 
 def test_the_regions_say_what_is_missing(tmp_path):
