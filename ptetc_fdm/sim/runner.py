@@ -30,6 +30,7 @@ from ptetc_fdm.provenance import provenance
 from ptetc_fdm.sim.blocks import ForkedBlocks, InlineBlocks, can_fork, shared_array
 from ptetc_fdm.sim.record import (MAX_VALUE_BYTES, format_events, format_table, open_for_writing, read_back,
                                   write_table_csv)
+from ptetc_fdm.scenario.envelope import check_envelope
 from ptetc_fdm.scenario.references import AttitudeReference, SpeedReference, signal
 from ptetc_fdm.scenario.schema import DEG, Scenario, disturbance_error
 from ptetc_fdm.sim.effects import NETWORK_EVENT_COLUMNS, Effects, build_effects, network_events_bytes
@@ -298,6 +299,8 @@ def build(scenario: Scenario, plant: str | None = None, trigger: str | None = No
     ctrl_params = params if params is None or scenario.mismatch is None \
         else scenario.mismatch.controller_params(params)
     _attempt(problems, check_wind, scenario, plant or scenario.plant)
+    if propulsion is not None:      # an aircraft with a propeller: the commanded speeds must trim
+        _attempt(problems, check_envelope, scenario, params, propulsion, grid)
     inputs = RunInputs(scenario, grid)
     _, bands, refs = _attempt(problems, inputs, 0, min(grid.shape[0], BLOCK_STEPS)) or (None,) * 3  # block 1
     top = _attempt(problems, scenario.graph)
