@@ -70,7 +70,7 @@ def test_numbers_round_trip(value):
 def test_every_committed_aircraft_model_is_regenerated_exactly():
     """Each aircraft folder's XML (ptetc_uav_actuated: with its FCS) is what the generator writes."""
     tables = sorted(AIRCRAFT_DIR.glob("*/coefficients.yaml"))
-    assert {t.parent.name for t in tables} >= {"ptetc_uav", "ptetc_uav_actuated"}
+    assert {t.parent.name for t in tables} >= {"ptetc_uav", "ptetc_uav_actuated", "aerosonde", "aerosonde_actuated"}
     for table in tables:
         committed = (table.parent / f"{table.parent.name}.xml").read_text()
         assert jsbsim_xml.render_aircraft_xml(table) == committed
@@ -112,3 +112,21 @@ def test_aerosonde_model_has_tables_engine_and_no_thrust_force():
     names = {f.get("name") for f in root.iter("function")}
     assert {"aero/ptetc/lift-blended", "aero/ptetc/drag-polar", "aero/ptetc/lift-CL_de"} <= names
     assert "aero/ptetc/lift-CL0" not in names and "aero/ptetc/side-CY_p" not in names   # zero terms left out
+
+
+def test_aerosonde_actuated_is_the_aerosonde_with_actuators():
+    """Every value of aerosonde_actuated is the Aerosonde's; its model has the three surface
+    actuators (the thrust goes to the engine as a throttle) and the propeller of the Aerosonde."""
+    from ptetc_fdm.aircraft.params import load_actuators, load_propulsion, load_table
+
+    plain, actuated = coefficient_file("aerosonde"), coefficient_file("aerosonde_actuated")
+    a, b = load_table(plain), load_table(actuated)
+    assert a.pop("name") == "aerosonde" and b.pop("name") == "aerosonde_actuated"
+    assert "actuators" in b and {k: v for k, v in b.items() if k != "actuators"} == a
+    assert load_params(plain) == load_params(actuated)
+    assert load_propulsion(plain) == load_propulsion(actuated)
+    act = load_actuators(actuated)
+    assert load_actuators(plain) is None and act is not None
+    assert act.lo[0] == 0.0 and act.hi[0] == pytest.approx(84.57)       # reverse 0, max the static full throttle
+    fcs = ET.fromstring(jsbsim_xml.render_aircraft_xml(actuated)).find("flight_control")
+    assert [x.find("output").text for x in fcs.iter("actuator")] == list(jsbsim_xml.SURFACES)
