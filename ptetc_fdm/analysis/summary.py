@@ -23,7 +23,8 @@ JSON and equal to itself after a round trip. Definitions (docs/analysis.md):
 - peaks: largest |held| and |commanded| values and body rates;
 - command_limits: the commands' team range per channel (T_cmd_N, *_cmd_rad) against the
   limits meta.json gives (the aircraft's actuators, else its actuated twin's) and the
-  channels whose commands leave them (None without limits in meta.json).
+  channels whose commands leave them (None without limits in meta.json: the text report
+  then says "no plausible limits known").
 """
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ptetc_fdm.aircraft.limits import NO_LIMITS
 from ptetc_fdm.analysis import files
 from ptetc_fdm.control.law_types import SIGNAL_NAMES
 from ptetc_fdm.errors import ConfigError
@@ -488,6 +490,12 @@ def format_summary(summary: dict) -> str:
                         f"(limits {lim[0]:g} .. {lim[1]:g})" for key, c, lim in
                         ((k, cl["commanded"][k], cl["limits"][k]) for k in cl["commanded"]))
         lines += ["", f"commanded (T_cmd_N, *_cmd_rad): {rng}; limits: {cl['source']}"]
+    elif summary["uavs"] and all("command_ranges" in u for u in summary["uavs"]):
+        ranges = [u["command_ranges"] for u in summary["uavs"]]
+        rng = "; ".join(f"{key.rsplit('_', 1)[0]} {quantity(min((r[key][0] for r in ranges if r[key][0] is not None), default=None))}"
+                        f" .. {quantity(max((r[key][1] for r in ranges if r[key][1] is not None), default=None))} "
+                        f"{key.rsplit('_', 1)[1]}" for key in ranges[0])
+        lines += ["", f"commanded (T_cmd_N, *_cmd_rad): {rng}; {NO_LIMITS}"]
     team = summary.get("team")
     if team:
         lines += ["", f"team: settling {_f(team['settling_time_s'], '.3f', 'never')} s, "

@@ -35,7 +35,7 @@ RUNGS = (("0-ideal", "ideal", ()),
          ("3-network", "+ network", ("actuators", "sensors", "network")),
          ("4-mismatch", "+ mismatch", EFFECTS))
 #: An aircraft with actuators -> the same aircraft without them (every other value equal).
-IDEAL_AIRCRAFT = {"ptetc_uav_actuated": "ptetc_uav"}
+IDEAL_AIRCRAFT = {"ptetc_uav_actuated": "ptetc_uav", "aerosonde_actuated": "aerosonde"}
 LADDER_FILE = "ladder.md"
 
 

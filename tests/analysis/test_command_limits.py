@@ -46,6 +46,39 @@ def test_an_actuated_aircraft_is_held_to_its_own_actuators():
     assert twin["thrust"] == [0.0, 1900.0] and twin["rudder"] == pytest.approx([-25.0, 25.0])
 
 
+def test_an_ideal_aircraft_takes_its_own_actuated_twins_limits():
+    """aerosonde -> aerosonde_actuated (the propeller's 0 .. 84.57 N), not Table 1's twin."""
+    twin = plausible_limits("aerosonde", None)
+    assert twin["source"] == "the actuators of aerosonde_actuated, as aerosonde has none"
+    assert twin["thrust"] == pytest.approx([0.0, 84.57]) and twin["elevator"] == pytest.approx([-25.0, 25.0])
+
+
+def test_an_ideal_aircraft_without_a_twin_has_no_limits_and_the_report_says_so(tmp_path, capsys):
+    """A copy of ptetc_uav under another name has no <name>_actuated: no limits (not Table 1's
+    twin's), no limits line, and the text report says that none are known."""
+    import json
+    import shutil
+
+    from ptetc_fdm.aircraft.limits import NO_LIMITS
+    from ptetc_fdm.aircraft.params import searching
+    from ptetc_fdm.cli import main
+    from ptetc_fdm.data import data_path
+
+    lonely = tmp_path / "craft" / "lonely"
+    lonely.mkdir(parents=True)
+    shutil.copy(coefficient_file("ptetc_uav"), lonely / "coefficients.yaml")
+    with searching([tmp_path / "craft"]):
+        assert plausible_limits("lonely", None) is None
+    code = main(["run", str(data_path("scenarios/paper.yaml")), "--plant", "analytic", "--aircraft-dir",
+                 str(tmp_path / "craft"), "--set", "aircraft=lonely", "--set", "duration_s=0.02",
+                 "--out", str(tmp_path / "run")])
+    out = capsys.readouterr().out
+    assert code == 0
+    assert json.loads((tmp_path / "run" / "summary.json").read_text())["command_limits"] is None
+    (line,) = [ln for ln in out.splitlines() if ln.startswith("commanded (T_cmd_N")]
+    assert line.endswith(f"; {NO_LIMITS}") and " thrust " in f" {line}" and "plausible limits, " not in out
+
+
 def test_report_html_marks_the_side_beyond_its_limit():
     from ptetc_fdm.analysis.run_html import limits
     cl = command_limits([uav([10.0, 5885.0], [-5.0, 5.0], [-3.0, 3.0], [0.0, 1.0])], LIMITS)
