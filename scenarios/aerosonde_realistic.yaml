@@ -1,16 +1,18 @@
-# scenarios/aerosonde.yaml with realistic.yaml's realism effects: sensors, the team's
-# network and a controller whose model of the aircraft is 10-20 % off (mismatch), each as
-# in realistic.yaml (docs/realism.md section 6). No actuators: an aircraft with a propulsion
-# section takes no actuators section yet (its throttle is limited to 0..1 by the propeller
-# model). `ptetc ladder scenarios/aerosonde_realistic.yaml` flies it rung by rung (ideal,
+# scenarios/aerosonde.yaml with realistic.yaml's realism effects: actuators (the aircraft
+# aerosonde_actuated: servo surfaces of +-25 deg, 200 deg/s, 30 ms, the thrust command bounded
+# to the propeller's 0 .. 84.57 N), sensors, the team's network and a controller whose model of
+# the aircraft is 10-20 % off (mismatch), each as in realistic.yaml (docs/realism.md section 6).
+# `ptetc ladder scenarios/aerosonde_realistic.yaml` flies it rung by rung (ideal, + actuators,
 # + sensors, + network, + mismatch; docs/aerosonde-mission.md).
 name: aerosonde_realistic
-description: The Aerosonde mission with sensors, the team's network and model mismatch
+description: The Aerosonde mission with actuators, sensors, the team's network and model mismatch
 seed: 0
-# With the paper's gains it stops within 0.1 s on both plants (UAV 1's pitch leaves its band;
-# measured on 1 s runs: analytic 0.073 s, JSBSim 0.025 s): declared, so that `ptetc run` says so.
+# With the paper's gains it stops within 0.2 s on both plants (UAV 1's pitch consensus error
+# leaves its transform domain, eq. 11; measured on 1 s runs, the network's switches and failures
+# and the gain switches dropped: analytic 0.192 s, JSBSim 0.200 s): declared, so that `ptetc run`
+# says so.
 expected: stops
-aircraft: aerosonde
+aircraft: aerosonde_actuated    # the Aerosonde with servos (aircraft/aerosonde_actuated)
 plant: jsbsim                  # `ptetc run --plant analytic` for the paper's own model
 environment: matched           # `--environment standard` for standard atmosphere, WGS84, rotating Earth
 dt_s: 0.001                    # paper: 40,000 periodic events in 40 s

@@ -33,11 +33,22 @@ def test_rungs_add_one_effect_each():
 
 
 def test_ideal_twin_differs_by_the_actuators_only():
+    assert L.IDEAL_AIRCRAFT["aerosonde_actuated"] == "aerosonde"
     for actuated, ideal in L.IDEAL_AIRCRAFT.items():
         a, b = (load_table(coefficient_file(n)) for n in (actuated, ideal))
         assert "actuators" in a and "actuators" not in b
-        for section in ("environment", "mass", "geometry", "aero"):
+        assert set(a) - {"actuators"} == set(b)
+        for section in set(b) - {"name", "source", "rate_convention"}:   # (aerosonde: propulsion, stall, tables too)
             assert {k: v["value"] for k, v in a[section].items()} == {k: v["value"] for k, v in b[section].items()}
+
+
+def test_aerosonde_realistic_has_every_rung():
+    """aerosonde_realistic.yaml flies aerosonde_actuated: its ideal rung the Aerosonde without them."""
+    sc = schema.load("scenarios/aerosonde_realistic.yaml")
+    assert all(L.has_effect(sc, e) for e in L.EFFECTS)
+    ideal, act = (L.rung_scenario(sc, keep) for _, _, keep in L.RUNGS[:2])
+    assert ideal.aircraft == "aerosonde" and act.aircraft == "aerosonde_actuated"
+    assert not L.has_effect(ideal, "actuators") and L.has_effect(act, "actuators")
 
 
 def test_ideal_rung_drops_the_command_filter_and_the_actuator_changes():
