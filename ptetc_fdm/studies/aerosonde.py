@@ -17,9 +17,16 @@ omega needs k = omega mu Tc / (2 pi). The bandwidths:
 - speed loop (k11 = k12): the acceleration the propeller has to spare at cruise, (full
   throttle thrust - trim thrust) / m, spent on a 1 m/s error: omega = that / (1 m/s).
 
-Every other gain and constant stays the paper's. The runs: RUNS (plant x gains), relative
-trigger, into OUT/aerosonde/<plant>-<gains>/; :func:`collect` reads their summaries and
-logs (peak applied thrust and surfaces), :func:`region_mission` renders the region.
+Every other gain and constant stays the paper's. The runs: aircraft x gains x plant
+(AIRCRAFT: the Aerosonde as it is, and aerosonde_actuated, the same airframe with servo
+surfaces and its thrust range; the same gains for both, from the same linear model),
+relative trigger, into OUT/aerosonde/<plant>-<gains>/ (the Aerosonde) and
+OUT/aerosonde/<plant>-<gains>-actuated/; :func:`collect` reads their summaries and logs
+(peak applied thrust and surfaces), :func:`region_mission` renders the region.
+
+``--only PART`` (repeatable) flies and renders some parts of the study (PARTS), leaving the
+other regions of the files as they are: e.g. ``--only mission --only ladder`` for the
+mission's runs and the ladder.
 """
 
 from __future__ import annotations
@@ -35,6 +42,8 @@ SCENARIO = "aerosonde.yaml"
 DIR = "aerosonde"
 PLANTS = ("analytic", "jsbsim")
 GAINS = ("paper", "airframe")
+#: The aircraft of the mission -> the suffix of its runs' folders.
+AIRCRAFT = {"aerosonde": "", "aerosonde_actuated": "-actuated"}
 CRUISE_MPS = 25.0
 SPEED_ERROR_MPS = 1.0
 ATTITUDE_SEPARATION = 4.0
@@ -79,18 +88,28 @@ def airframe_gains(scenario, aircraft: str = "aerosonde") -> dict:
     return changes
 
 
-def scenario_with(scenarios: Path, gains: str):
+def scenario_with(scenarios: Path, gains: str, aircraft: str = "aerosonde"):
+    """scenarios/aerosonde.yaml with ``gains`` (GAINS) on ``aircraft`` (AIRCRAFT; the airframe's
+    gains are those of the Aerosonde's linear model for both)."""
     from ptetc_fdm.scenario import schema
 
     sc = schema.load(Path(scenarios) / SCENARIO)
-    return sc if gains == "paper" else sc.with_changes(airframe_gains(sc))
+    changes = {} if gains == "paper" else airframe_gains(sc)
+    if aircraft != sc.aircraft:
+        changes["aircraft"] = aircraft
+    return sc.with_changes(changes) if changes else sc
+
+
+def run_key(plant: str, gains: str, aircraft: str = "aerosonde") -> str:
+    """The run's name and folder: <plant>-<gains>[-actuated]."""
+    return f"{plant}-{gains}{AIRCRAFT[aircraft]}"
 
 
 def tasks(scenarios: Path, out: Path) -> list[tuple]:
     """(C.run_one, args) of every run of the study."""
-    return [(C.run_one, (scenario_with(scenarios, g), C.RunSpec(f"{plant}-{g}", plant, "ptetc", "relative"),
-                         str(Path(out) / DIR / f"{plant}-{g}"), "matched"))
-            for g in GAINS for plant in PLANTS]
+    return [(C.run_one, (scenario_with(scenarios, g, a), C.RunSpec(run_key(plant, g, a), plant, "ptetc", "relative"),
+                         str(Path(out) / DIR / run_key(plant, g, a)), "matched"))
+            for a in AIRCRAFT for g in GAINS for plant in PLANTS]
 
 
 def peak_applied(run_dir: Path) -> dict:
@@ -108,18 +127,17 @@ def collect(out: Path) -> dict:
     import json
 
     data = {}
-    for g in GAINS:
-        for plant in PLANTS:
-            d = Path(out) / DIR / f"{plant}-{g}"
-            meta = d / "meta.json"
-            if not meta.is_file():
-                data[f"{plant}-{g}"] = {"status": "missing"}
-                continue
-            m = json.loads(meta.read_text())
-            summ = d / "summary.json"
-            data[f"{plant}-{g}"] = {"status": m.get("status"), "message": m.get("stop_reason") or "",
-                                    "summary": json.loads(summ.read_text()) if summ.is_file() else None,
-                                    "peaks": peak_applied(d) if (d / "log.csv").is_file() else None}
+    for key in (run_key(plant, g, a) for a in AIRCRAFT for g in GAINS for plant in PLANTS):
+        d = Path(out) / DIR / key
+        meta = d / "meta.json"
+        if not meta.is_file():
+            data[key] = {"status": "missing"}
+            continue
+        m = json.loads(meta.read_text())
+        summ = d / "summary.json"
+        data[key] = {"status": m.get("status"), "message": m.get("stop_reason") or "",
+                     "summary": json.loads(summ.read_text()) if summ.is_file() else None,
+                     "peaks": peak_applied(d) if (d / "log.csv").is_file() else None}
     return data
 
 
@@ -132,23 +150,24 @@ def region_mission(data: dict) -> str:
     rows = data.get("aerosonde") or {}
     if not rows:
         return "(not flown: `make results` flies the study)"
-    head = ["plant", "gains", "outcome", "max V error after Tc [m/s]", "max attitude error after Tc [deg]",
+    head = ["aircraft", "plant", "gains", "outcome", "max V error after Tc [m/s]", "max attitude error after Tc [deg]",
             "events thrust / surfaces (one run, team)", "applied thrust [N]", "peak applied |aileron|, |elevator|, "
-            "|rudder| [deg]"]
+            "|rudder| [deg]", "peak commanded |surface| [deg]"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    for g in GAINS:
-        for plant in PLANTS:
-            r = rows.get(f"{plant}-{g}", {"status": "missing"})
+    for a, g, plant in ((a, g, plant) for a in AIRCRAFT for g in GAINS for plant in PLANTS):
+            r = rows.get(run_key(plant, g, a), {"status": "missing"})
             s, pk = r.get("summary"), r.get("peaks")
             team = (s or {}).get("team", {})
             after = team.get("max_abs_error_after_Tc", {})
             ev = team.get("events", {})
             outcome = r["status"] + (f": {r['message']}" if r.get("message") else "")
+            peak_cmd = max((u["peaks"]["surface_cmd_deg"] for u in (s or {}).get("uavs", [])
+                            if u.get("peaks", {}).get("surface_cmd_deg") is not None), default=None)
             lines.append("| " + " | ".join([
-                plant, g, outcome, _g(after.get("m/s")), _g(after.get("deg")),
+                a, plant, g, outcome, _g(after.get("m/s")), _g(after.get("deg")),
                 f"{ev.get('thrust', '-')} / {ev.get('surfaces', '-')}",
                 "-" if pk is None else f"{pk['thrust_N'][0]:.3g} .. {pk['thrust_N'][1]:.3g}",
-                "-" if pk is None else ", ".join(f"{pk[f'{x}_deg']:.3g}" for x in SURFACES)]) + " |")
+                "-" if pk is None else ", ".join(f"{pk[f'{x}_deg']:.3g}" for x in SURFACES), _g(peak_cmd)]) + " |")
     return "\n".join(lines)
 
 
@@ -367,14 +386,17 @@ def region_survival(data: dict) -> str:
 
 REGIONS = {"aerosonde-ensemble": region_ensemble, "aerosonde-survival": region_survival, "aerosonde-mission": region_mission, "aerosonde-gains": region_gains, "aerosonde-ladder": region_ladder,
            "aerosonde-card": region_card}
+#: The parts ``--only`` chooses -> the regions they render (the ladder's task writes the gains).
+PARTS = {"card": ("aerosonde-card",), "mission": ("aerosonde-mission",),
+         "ladder": ("aerosonde-ladder", "aerosonde-gains"), "ensembles": ("aerosonde-ensemble",),
+         "survival": ("aerosonde-survival",)}
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Fly the study (the card, the four runs, ``--jobs`` at a time, the ladder, then the two
-    ensembles and the reduced survival sweep on ``--jobs`` workers) into OUT/aerosonde and
-    OUT/sweep-*, and
-    rewrite the aerosonde-* regions of the markdown files given; ``gains``: print the --set
-    options of the airframe's gains."""
+    """Fly the study (the card, the eight mission runs, ``--jobs`` at a time, the ladder, then the
+    two ensembles and the reduced survival sweep on ``--jobs`` workers) into OUT/aerosonde and
+    OUT/sweep-*, and rewrite the aerosonde-* regions of the markdown files given (``--only``:
+    some parts, PARTS); ``gains``: print the --set options of the airframe's gains."""
     import argparse
     import sys
     from concurrent.futures import ProcessPoolExecutor
@@ -388,22 +410,28 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--scenarios", default="scenarios")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--render-only", action="store_true", help="no runs: render from the runs already in --out")
+    ap.add_argument("--only", action="append", choices=list(PARTS), metavar="PART",
+                    help=f"fly and render only this part ({', '.join(PARTS)}; repeatable; default all); "
+                         "the other regions of the files are left as they are")
     args = ap.parse_args(argv)
     if args.files == ["gains"]:
         print(" ".join(set_options(Path(args.scenarios))))
         return 0
     out = Path(args.out)
+    parts = set(args.only or PARTS)
     if not args.render_only:
-        todo = [(card_task, (str(out),))] + tasks(Path(args.scenarios), out) + [(ladder_task, (args.scenarios, str(out)))]
+        todo = (([(card_task, (str(out),))] if "card" in parts else [])
+                + (tasks(Path(args.scenarios), out) if "mission" in parts else [])
+                + ([(ladder_task, (args.scenarios, str(out)))] if "ladder" in parts else []))
         with ProcessPoolExecutor(max_workers=args.jobs, mp_context=get_context("spawn")) as pool:
             for fut in [pool.submit(fn, *a) for fn, a in todo]:
                 r = fut.result()
                 print(f"{r['dir']}: {r['status']}" + (f" ({r['message']})" if r["message"] else ""), flush=True)
-        for r in [ensemble_task(args.scenarios, str(out), g, args.jobs) for g in GAINS] + [
-                survival_task(args.scenarios, str(out), args.jobs)]:
+        for r in ([ensemble_task(args.scenarios, str(out), g, args.jobs) for g in GAINS] if "ensembles" in parts else []) + (
+                [survival_task(args.scenarios, str(out), args.jobs)] if "survival" in parts else []):
             print(f"{r['dir']}: {r['status']}" + (f" ({r['message']})" if r["message"] else ""), flush=True)
     data = collect_all(out)
-    rendered = {name: fn(data) for name, fn in REGIONS.items()}
+    rendered = {name: fn(data) for name, fn in REGIONS.items() if any(name in PARTS[p] for p in parts)}
     for f in args.files:
         Path(f).write_text(_fill_own(Path(f).read_text(), rendered, f))
         print(f"rewrote {f}")

@@ -24,7 +24,8 @@ The runs, each in its own directory under OUT (the usual run directories):
                       the wind study (studies/wind.py: claims per turbulence level, cross-check
                       under wind, turbulence spectra)
     aerosonde/        the Aerosonde's card; scenarios/aerosonde.yaml, both plants, the paper's gains and
-                      the airframe's; `ptetc ladder scenarios/aerosonde_realistic.yaml --runs relative`
+                      the airframe's, on aerosonde and aerosonde_actuated;
+                      `ptetc ladder scenarios/aerosonde_realistic.yaml --runs relative`
                       (studies/aerosonde.py)
     modelerror/       the Aerosonde's open-loop model error, twin against JSBSim (studies/modelerror.py)
     sweep-*/          `ptetc sweep scenarios/sweeps/<name>.yaml` (SWEEPS), after the others, on a

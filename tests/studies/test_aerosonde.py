@@ -50,7 +50,8 @@ def test_the_regions_say_what_is_missing(tmp_path):
     assert "aerosonde-ensemble.yaml" in A.region_ensemble(data)
     assert "laws-aerosonde.yaml" in A.region_survival(data)
     table = A.region_mission(data)
-    assert table.count("| missing |") == 4
+    assert table.count("| missing |") == 8
+    assert table.count("| aerosonde_actuated |") == 4
     assert A.region_ladder(data) == "(not flown: `make results`)"
     assert A.region_gains(data) == A.region_card(data) == "(not computed: `make results`)"
 
@@ -78,3 +79,39 @@ def test_the_ensemble_region_reads_a_flown_ensemble(tmp_path, monkeypatch):
     assert set(rows) == {"analytic-paper"} and rows["analytic-paper"]["completed"] == 2
     line = A.region_ensemble({"aerosonde_ensemble": rows}).splitlines()[2]
     assert line.startswith("| analytic | paper | 2 / 2 | ") and "n = 2)" in line
+
+
+def test_the_actuated_runs_fly_aerosonde_actuated_with_the_same_gains():
+    plain = A.scenario_with("scenarios", "airframe")
+    actuated = A.scenario_with("scenarios", "airframe", "aerosonde_actuated")
+    assert plain.aircraft == "aerosonde" and actuated.aircraft == "aerosonde_actuated"
+    assert actuated.controller == plain.controller
+    assert A.scenario_with("scenarios", "paper", "aerosonde_actuated").controller == SCENARIO.controller
+    names = [t[1][1].name for t in A.tasks("scenarios", "out")]
+    assert len(set(names)) == 8 and "jsbsim-paper-actuated" in names and "jsbsim-paper" in names
+
+
+def test_only_renders_its_parts_and_leaves_the_other_regions(tmp_path):
+    """`--only mission --render-only`: the mission's region rewritten (from no runs: 'missing'),
+    the ladder's region left as it was."""
+    doc = tmp_path / "doc.md"
+    doc.write_text("<!-- results:begin aerosonde-mission -->\nold\n<!-- results:end aerosonde-mission -->\n"
+                   "<!-- results:begin aerosonde-ladder -->\nkept\n<!-- results:end aerosonde-ladder -->\n")
+    assert A.main(["--out", str(tmp_path / "none"), "--render-only", "--only", "mission", str(doc)]) == 0
+    text = doc.read_text()
+    assert "old" not in text and "| missing |" in text and "\nkept\n" in text
+
+
+def test_the_actuated_aerosonde_stops_early_with_its_servos_at_their_stops():
+    """docs/aerosonde-mission.md: on aerosonde_actuated the paper's law stops within 0.2 s, a
+    consensus error leaving the transform domain, the elevator at its 25 deg stop."""
+    import numpy as np
+
+    sc = A.scenario_with("scenarios", "paper", "aerosonde_actuated").with_changes(
+        {"duration_s": 0.3, "controller.switches": []})
+    res = api.simulate(sc, plant="analytic")
+    assert not res.completed and "left its transform domain" in res.meta["stop_reason"]
+    assert res.log["t_s"].max() < 0.2
+    de = np.degrees(np.abs(res.log["de_applied_rad"]))
+    assert de.max() <= 25.0 + 1e-9 and de.max() > 24.0
+    assert np.degrees(np.abs(res.log["de_cmd_rad"])).max() > 1000.0
