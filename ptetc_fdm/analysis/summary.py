@@ -492,10 +492,13 @@ def format_summary(summary: dict) -> str:
         lines += ["", f"commanded (T_cmd_N, *_cmd_rad): {rng}; limits: {cl['source']}"]
     elif summary["uavs"] and all("command_ranges" in u for u in summary["uavs"]):
         ranges = [u["command_ranges"] for u in summary["uavs"]]
-        rng = "; ".join(f"{key.rsplit('_', 1)[0]} {quantity(min((r[key][0] for r in ranges if r[key][0] is not None), default=None))}"
-                        f" .. {quantity(max((r[key][1] for r in ranges if r[key][1] is not None), default=None))} "
-                        f"{key.rsplit('_', 1)[1]}" for key in ranges[0])
-        lines += ["", f"commanded (T_cmd_N, *_cmd_rad): {rng}; {NO_LIMITS}"]
+        parts = []
+        for key in ranges[0]:
+            lo = min((r[key][0] for r in ranges if r[key][0] is not None), default=None)
+            hi = max((r[key][1] for r in ranges if r[key][1] is not None), default=None)
+            name, unit = key.rsplit("_", 1)
+            parts.append(f"{name} {quantity(lo)} .. {quantity(hi)} {unit}")
+        lines += ["", f"commanded (T_cmd_N, *_cmd_rad): {'; '.join(parts)}; {NO_LIMITS}"]
     team = summary.get("team")
     if team:
         lines += ["", f"team: settling {_f(team['settling_time_s'], '.3f', 'never')} s, "

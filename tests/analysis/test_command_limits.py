@@ -76,7 +76,8 @@ def test_an_ideal_aircraft_without_a_twin_has_no_limits_and_the_report_says_so(t
     assert code == 0
     assert json.loads((tmp_path / "run" / "summary.json").read_text())["command_limits"] is None
     (line,) = [ln for ln in out.splitlines() if ln.startswith("commanded (T_cmd_N")]
-    assert line.endswith(f"; {NO_LIMITS}") and " thrust " in f" {line}" and "plausible limits, " not in out
+    assert line.endswith(f"; {NO_LIMITS}") and "): thrust " in line and "; rudder " in line
+    assert "plausible limits, " not in out
 
 
 def test_report_html_marks_the_side_beyond_its_limit():
