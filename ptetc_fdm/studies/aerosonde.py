@@ -152,7 +152,7 @@ def region_mission(data: dict) -> str:
         return "(not flown: `make results` flies the study)"
     head = ["aircraft", "plant", "gains", "outcome", "max V error after Tc [m/s]", "max attitude error after Tc [deg]",
             "events thrust / surfaces (one run, team)", "applied thrust [N]", "peak applied |aileron|, |elevator|, "
-            "|rudder| [deg]", "peak commanded |surface| [deg]"]
+            "|rudder| [deg]", "peak commanded |surface| [deg]", "commands beyond the plausible limits"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for a, g, plant in ((a, g, plant) for a in AIRCRAFT for g in GAINS for plant in PLANTS):
             r = rows.get(run_key(plant, g, a), {"status": "missing"})
@@ -163,12 +163,26 @@ def region_mission(data: dict) -> str:
             outcome = r["status"] + (f": {r['message']}" if r.get("message") else "")
             peak_cmd = max((u["peaks"]["surface_cmd_deg"] for u in (s or {}).get("uavs", [])
                             if u.get("peaks", {}).get("surface_cmd_deg") is not None), default=None)
+            cl = (s or {}).get("command_limits") or {}
+            lim = cl.get("limits", {})
             lines.append("| " + " | ".join([
                 a, plant, g, outcome, _g(after.get("m/s")), _g(after.get("deg")),
                 f"{ev.get('thrust', '-')} / {ev.get('surfaces', '-')}",
                 "-" if pk is None else f"{pk['thrust_N'][0]:.3g} .. {pk['thrust_N'][1]:.3g}",
-                "-" if pk is None else ", ".join(f"{pk[f'{x}_deg']:.3g}" for x in SURFACES), _g(peak_cmd)]) + " |")
+                "-" if pk is None else ", ".join(flag(pk[f"{x}_deg"], lim.get(f"{name}_deg"))
+                                          for x, name in zip(SURFACES, ("aileron", "elevator", "rudder"))),
+                flag(peak_cmd, lim.get("elevator_deg")),
+                ", ".join(cl.get("exceeded", [])) or ("none" if cl else "no limits known")]) + " |")
+    lines += ["", "!: beyond the plausible limits (summary.json's command_limits: the servos of "
+                  "aerosonde_actuated, +-25 deg and 0 .. 84.57 N of thrust): no aircraft could fly it."]
     return "\n".join(lines)
+
+
+def flag(x, limits) -> str:
+    """``x`` (3 digits) marked ``!`` when its magnitude is beyond the symmetric ``limits`` [lo, hi]."""
+    if x is None or limits is None:
+        return _g(x)
+    return _g(x) + (" !" if abs(x) > max(abs(limits[0]), abs(limits[1])) else "")
 
 
 def region_gains(data: dict) -> str:

@@ -115,3 +115,10 @@ def test_the_actuated_aerosonde_stops_early_with_its_servos_at_their_stops():
     de = np.degrees(np.abs(res.log["de_applied_rad"]))
     assert de.max() <= 25.0 + 1e-9 and de.max() > 24.0
     assert np.degrees(np.abs(res.log["de_cmd_rad"])).max() > 1000.0
+
+
+def test_numbers_beyond_the_plausible_limits_are_flagged():
+    assert A.flag(30.0, [-25.0, 25.0]) == "30 !"
+    assert A.flag(-24.9, [-25.0, 25.0]) == "-24.9"
+    assert A.flag(3.0e3, None) == "3e+03"             # no limits known: shown, not judged
+    assert A.flag(None, [-25.0, 25.0]) == "-"
