@@ -18,7 +18,6 @@ from functools import cached_property
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
 from ptetc_fdm.analysis.summary import SUMMARY_FILE, require_pyarrow, summary_of
 from ptetc_fdm.control.law_types import SIGNAL_DESCRIPTIONS
@@ -265,6 +264,8 @@ class Result:
     @cached_property
     def log(self) -> pd.DataFrame:
         """log.csv as a DataFrame: one row per logged step and UAV, columns LOG_HEADER."""
+        import pandas as pd     # (on first use: `ptetc run` does without it)
+
         header, table = self._log_table
         frame = pd.DataFrame(read_back(table), columns=list(header), copy=False)
         frame["uav"] = frame["uav"].astype(np.int64)
@@ -287,6 +288,8 @@ class Result:
         thrust = np.where(ch == 0, sent_t[k, i], np.nan)
         surf = np.where((ch == 1)[:, None], sent_d[k, i], np.nan)
         cols = runner.EVENT_COLUMNS
+        import pandas as pd
+
         frame = pd.DataFrame({cols[0]: read_back(rec.t[k]), cols[1]: (i + 1).astype(np.int64),
                               cols[2]: np.array(["thrust", "surfaces"], dtype=object)[ch],
                               cols[3]: read_back(thrust),
@@ -312,6 +315,8 @@ class Result:
             'log' and 'events' (:attr:`log`, :attr:`events`) and 'summary': one row per
             UAV, the per-UAV entries of :attr:`summary` flattened ('tracking.V.settling_time_s', ...).
         """
+        import pandas as pd
+
         return {"log": self.log, "events": self.events,
                 "summary": pd.json_normalize(self.summary["uavs"], sep=".")}
 
@@ -391,6 +396,8 @@ def data_dictionary() -> pd.DataFrame:
         Columns file, column, unit, meaning; log.csv's columns in their order, then
         events.csv's.
     """
+    import pandas as pd
+
     from ptetc_fdm.sim import effects
 
     known = {**runner.LOG_DESCRIPTIONS, **OBS_DESCRIPTIONS, **SIGNAL_DESCRIPTIONS, **effects.DESCRIPTIONS}

@@ -17,7 +17,6 @@ import math
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
 from ptetc_fdm.errors import ConfigError
 
@@ -107,6 +106,8 @@ def check_lines(path: Path, n_fields: int, offset: int) -> int:
 
 def _locate_bad_cell(path: Path, columns, blank_ok: bool) -> ConfigError | None:
     """The first cell of ``columns`` that is not a number (error path only: reads as text)."""
+    import pandas as pd         # (on first use: `ptetc run` reads no CSV)
+
     try:
         raw = pd.read_csv(path, dtype=str, usecols=list(columns), keep_default_na=False,
                           quoting=csv.QUOTE_NONE, encoding="latin1")
@@ -136,6 +137,8 @@ def read_csv(path: Path, required=(), text=(), blank_ok: bool = False) -> pd.Dat
     except OSError as exc:
         raise ConfigError(path, "", _os_reason(exc)) from None
     numeric = [c for c in names if c not in text]
+    import pandas as pd
+
     try:
         return pd.read_csv(path, dtype={**{c: np.float64 for c in numeric}, **{c: str for c in text}},
                            keep_default_na=False, na_values=list(NAN_TOKENS) + ([""] if blank_ok else []),

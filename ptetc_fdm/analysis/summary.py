@@ -33,7 +33,6 @@ import math
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
 from ptetc_fdm.analysis import files
 from ptetc_fdm.control.law_types import SIGNAL_NAMES
@@ -127,6 +126,8 @@ def _read_table(path: Path, required=(), **csv_options) -> pd.DataFrame:
         return files.read_csv(path, required=required, **csv_options)
     require_pyarrow(path)
     try:
+        import pandas as pd      # (imported where used: `ptetc run` has its frames built in a child)
+
         table = pd.read_parquet(path)
     except (OSError, ValueError) as exc:
         raise ConfigError(path, "", f"not a readable Parquet file ({exc})") from None

@@ -16,7 +16,7 @@ import numpy as np
 
 from ptetc_fdm.aircraft.limits import plausible_limits
 from ptetc_fdm.aircraft.params import AircraftParams, coefficient_file, load_actuators, load_params
-from ptetc_fdm.analysis.summary import KEPT_COLUMNS, write_summary
+from ptetc_fdm.analysis.summary import KEPT_COLUMNS
 from ptetc_fdm.control import gains as G
 from ptetc_fdm.control import laws as L
 from ptetc_fdm.control import ptetc as P
@@ -34,6 +34,7 @@ from ptetc_fdm.scenario.references import AttitudeReference, SpeedReference, sig
 from ptetc_fdm.scenario.schema import DEG, Scenario, disturbance_error
 from ptetc_fdm.sim.effects import NETWORK_EVENT_COLUMNS, Effects, build_effects, network_events_bytes
 from ptetc_fdm.sim.effects import log_columns as effect_columns
+from ptetc_fdm.sim.finish import Finisher, Kept
 from ptetc_fdm.sim.loop import BLOCK_STEPS, ArrayRecorder, run_closed_loop
 from ptetc_fdm.sim.rundir import RunDirectory
 from ptetc_fdm.sim.signals import StopSignals
@@ -538,14 +539,10 @@ def write_events(path: Path, rec: ArrayRecorder) -> None:
         f.write(EVENTS_HEADER + events_bytes(rec))
 
 
-class RunData(NamedTuple):
-    """What a run's files give back, kept in memory while it runs: ``log`` the columns of
-    log.csv the summary and the figures read (:data:`ptetc_fdm.analysis.summary.KEPT_COLUMNS`,
-    in the file's order) and ``events`` (t_s, uav, channel) of events.csv, as DataFrames
-    equal to what pandas reads from the files."""
-
-    log: object
-    events: object
+def kept_array(setup: Setup) -> np.ndarray:
+    """The shared array (logged rows, KEPT_COLUMNS) a run keeps its log columns in."""
+    rows = len(range(0, setup.grid.shape[0], setup.scenario.log_every)) * setup.scenario.n_uav
+    return shared_array((rows, len(KEPT_COLUMNS)))
 
 
 class _LogWriter:
@@ -553,12 +550,11 @@ class _LogWriter:
     columns the summary reads as log.csv gives them back (into ``kept``, shared with the
     run's process), and events.csv's lines."""
 
-    def __init__(self, setup: Setup, out: Path):
+    def __init__(self, setup: Setup, out: Path, kept: np.ndarray | None = None):
         self.setup = setup
         header = log_header(setup)
         self.keep = [header.index(c) for c in KEPT_COLUMNS]
-        rows = len(range(0, setup.grid.shape[0], setup.scenario.log_every)) * setup.scenario.n_uav
-        self.kept = shared_array((rows, len(KEPT_COLUMNS)))
+        self.kept = kept_array(setup) if kept is None else kept
         self.rows, self.events = 0, []
         self.log = open_for_writing(out / "log.csv")
         try:
@@ -598,10 +594,10 @@ class _LogWriter:
 class _RunLogs:
     """log.csv and events.csv of a run, written block by block as the recorder hands its
     blocks over (by a forked child where the machine allows: sim/blocks.py), and the
-    RunData kept of them."""
+    columns and events kept of them (``kept``: the array for the columns, :func:`kept_array`)."""
 
-    def __init__(self, setup: Setup, out: Path):
-        self.writer = _LogWriter(setup, out)
+    def __init__(self, setup: Setup, out: Path, kept: np.ndarray | None = None):
+        self.writer = _LogWriter(setup, out, kept)
         self.blocks = None
 
     def take(self, rec: ArrayRecorder, last: bool = False) -> None:
@@ -611,21 +607,15 @@ class _RunLogs:
             self.blocks = ForkedBlocks(self.writer, rec) if not last and can_fork() else InlineBlocks(self.writer)
         self.blocks.put(rec)
 
-    def close(self) -> RunData:
-        """Finish both files; the RunData of the whole run."""
-        import pandas as pd
-
+    def close(self) -> Kept:
+        """Finish both files; what the whole run kept (:func:`ptetc_fdm.sim.finish.run_data`
+        makes the DataFrames)."""
         if self.blocks is None:
             self.blocks = InlineBlocks(self.writer)
         rows, events = self.blocks.close()
-        kept = self.writer.kept[:rows]
-        frame = pd.DataFrame({c: kept[:, j] for j, c in enumerate(KEPT_COLUMNS)}, copy=False)
-        frame["uav"] = frame["uav"].astype(np.int64)
-        t, uav, ch = (np.concatenate(parts) for parts in zip(*events)) if events \
+        events = tuple(np.concatenate(parts) for parts in zip(*events)) if events \
             else (np.empty(0), np.empty(0, np.int64), np.empty(0, np.int64))
-        events = pd.DataFrame({"t_s": t, "uav": uav.astype(np.int64),
-                               "channel": np.array(("thrust", "surfaces"), dtype=object)[ch]})
-        return RunData(frame, events)
+        return Kept(self.writer.kept[:rows], events)
 
 
 def fly_into(setup: Setup, plant, rec: ArrayRecorder, on_step=None):
@@ -659,16 +649,17 @@ def _recording_applied(plant, rec: ArrayRecorder, on_step):
     return step
 
 
-def fly(setup: Setup, plant, out: Path, on_step=None):
+def fly(setup: Setup, plant, out: Path, on_step=None, kept: np.ndarray | None = None):
     """The closed loop on ``plant`` with its logs, written while the run goes on: the
     recorder holds LOG_BLOCK_STEPS steps; each full block (and the last, however the run
     ends) is appended to log.csv and events.csv (by a forked child: sim/blocks.py).
     Returns (recorder, the SimulationStopped or None); the recorder holds the last block,
-    ``recorder.n`` is the steps done and ``recorder.kept`` the run's :class:`RunData`.
-    ``on_step(k)`` is called after every step k."""
+    ``recorder.n`` is the steps done and ``recorder.kept`` what the run kept (:class:`Kept`;
+    its columns in ``kept`` when given, :func:`kept_array`). ``on_step(k)`` is called after
+    every step k."""
     scen = setup.scenario
     out = Path(out)
-    logs = _RunLogs(setup, out)
+    logs = _RunLogs(setup, out, kept)
     rec = ArrayRecorder(min(LOG_BLOCK_STEPS, setup.grid.shape[0]), scen.n_uav, on_full=logs.take,
                         applied=setup.actuators is not None)
     step_done = None if on_step is None else (lambda k, *_: on_step(k))
@@ -736,7 +727,8 @@ def run(setup: Setup, out: Path, progress: bool = False, force: bool = False) ->
     """
     scen = setup.scenario
     signals = StopSignals()
-    with signals, RunDirectory(out, force) as rd:
+    kept = kept_array(setup)
+    with signals, RunDirectory(out, force) as rd, Finisher(kept) as finisher:
         plant = make_plant(setup.plant_kind, setup.params, scen.n_uav, scen.dt_s,
                            setup.environment, scen.aircraft, setup.actuators,
                            scen.wind_spec(), scen.n_steps)
@@ -749,7 +741,7 @@ def run(setup: Setup, out: Path, progress: bool = False, force: bool = False) ->
 
         try:
             rd.start()
-            rec, stop = fly(setup, plant, rd.path, on_step)
+            rec, stop = fly(setup, plant, rd.path, on_step, kept)
             record = getattr(plant, "wind_record", None)     # (a plant outside plants/ may have none)
             if record is not None:
                 write_wind(rd.path / "wind.csv", record, setup.grid, scen.log_every)
@@ -768,11 +760,8 @@ def run(setup: Setup, out: Path, progress: bool = False, force: bool = False) ->
                 bar.close()
         try:
             _write_meta(rd.path, _meta(setup, stop))
-            summary = write_summary(rd.path, rec.kept)      # from memory: log.csv is not read back
-            from ptetc_fdm.analysis.plots import plot_run_dir
-            plot_run_dir(rd.path, data=rec.kept)
-            from ptetc_fdm.analysis.run_html import write_run_html
-            write_run_html(rd.path, data=rec.kept)
+            # from memory (log.csv is not read back), by the child that imported what it takes
+            summary = finisher.finish(rd.path, rec.kept.columns.shape[0], rec.kept.events)
         except OSError as exc:      # the logs are complete, the rest is not: meta.json says so
             _write_meta(rd.path, _meta(setup, exc), quiet=True)
             raise _named(exc, rd) from None

@@ -88,6 +88,7 @@ def test_summary_from_memory_is_the_one_from_the_files(tmp_path, monkeypatch, so
     import pandas as pd
 
     from ptetc_fdm.analysis import summary as A
+    from ptetc_fdm.sim.finish import run_data
 
     monkeypatch.setattr(runner, "LOG_BLOCK_STEPS", 7)
     kept = {}
@@ -95,7 +96,7 @@ def test_summary_from_memory_is_the_one_from_the_files(tmp_path, monkeypatch, so
 
     def keep(*args, **kwargs):
         rec, stop = fly(*args, **kwargs)
-        kept["data"] = rec.kept
+        kept["data"] = run_data(rec.kept)
         return rec, stop
     monkeypatch.setattr(runner, "fly", keep)
     scen = scenario.load(f"scenarios/{source}").with_changes(

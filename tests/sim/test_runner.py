@@ -14,6 +14,7 @@ import pandas as pd
 import pytest
 import yaml
 
+from ptetc_fdm.analysis import summary as summary_module
 from ptetc_fdm.sim import runner
 from ptetc_fdm.scenario import schema as scenario
 from ptetc_fdm.cli import main
@@ -306,7 +307,7 @@ def test_disk_full_mid_run_is_one_line_exit_1_and_keeps_the_logs(tmp_path, capsy
 def test_disk_full_after_the_logs_says_so_in_meta_json(tmp_path, capsys, monkeypatch):
     def full(run, *kept):
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(run / "summary.json"))
-    monkeypatch.setattr(runner, "write_summary", full)
+    monkeypatch.setattr(summary_module, "write_summary", full)     # (in the finishing child and here)
     out = tmp_path / "run"
     scen = variant(tmp_path, duration_s=0.2, plant="analytic")
     assert main(["run", str(scen), "--out", str(out), "--quiet"]) == 1
