@@ -72,14 +72,20 @@ def _crosscheck(args) -> int:
 
 def _run(args) -> int:
     from ptetc_fdm import api
-    from ptetc_fdm.analysis.summary import format_summary, limits_line
-    from ptetc_fdm.errors import RunInterrupted
-    from ptetc_fdm.sim import resources
+    from ptetc_fdm.sim import finish, resources
 
     scen = _scenario(args)
     resources.check_log_size(scen, resources.max_log_bytes(args.max_log_size))
-    setup = api.build(scen, plant=args.plant, trigger=args.trigger,
-                      environment=args.environment, controller=args.law)
+    with finish.ahead(finish.kept_rows(scen.n_steps, scen.log_every, scen.n_uav)):   # (it warms up meanwhile)
+        return _run_built(args, scen, api.build(scen, plant=args.plant, trigger=args.trigger,
+                                                environment=args.environment, controller=args.law))
+
+
+def _run_built(args, scen, setup) -> int:
+    from ptetc_fdm import api
+    from ptetc_fdm.analysis.summary import format_summary, limits_line
+    from ptetc_fdm.errors import RunInterrupted
+
     out = Path(args.out) if args.out else api.default_run_dir(setup)
     written = f"wrote {out}/log.{args.format}, events.{args.format}, meta.json, summary.json, figures/"
     try:

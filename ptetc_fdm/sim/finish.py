@@ -12,6 +12,7 @@ fails or dies (its error is then raised by the run's own attempt).
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 from multiprocessing.connection import Pipe
@@ -21,7 +22,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ptetc_fdm.analysis.summary import KEPT_COLUMNS
-from ptetc_fdm.sim.blocks import can_fork
+from ptetc_fdm.sim.blocks import can_fork, shared_array
 
 
 class RunData(NamedTuple):
@@ -67,16 +68,21 @@ def finish(run: Path, data: RunData) -> dict:
     return summary
 
 
+def kept_rows(n_steps: int, log_every: int, n_uav: int) -> int:
+    """The rows of log.csv of a whole run (those the run keeps columns of)."""
+    return len(range(0, n_steps, log_every)) * n_uav
+
+
 class Finisher:
     """The child that finishes a run (module docstring); a context manager: leaving it
     ends the child if :meth:`finish` was not called.
 
-    ``columns`` is the array the run keeps its log columns in: in shared memory
-    (:func:`ptetc_fdm.sim.blocks.shared_array`), made before the Finisher, so that the
-    child sees what the run writes into it."""
+    ``columns`` (rows, KEPT_COLUMNS) is the array the run keeps its log columns in, made
+    here in shared memory before the fork, so that the child sees what the run writes
+    into it."""
 
-    def __init__(self, columns: np.ndarray):
-        self.columns = columns
+    def __init__(self, rows: int):
+        self.columns = shared_array((rows, len(KEPT_COLUMNS)))
         self._pid = None
         if not can_fork():
             return
@@ -84,9 +90,12 @@ class Finisher:
         self._from_child, from_child_w = Pipe(duplex=False)
         pid = os.fork()
         if pid == 0:
-            self._to_child.close()
-            self._from_child.close()
-            _child(columns, to_child_r, from_child_w)
+            try:
+                self._to_child.close()
+                self._from_child.close()
+                _child(self.columns, to_child_r, from_child_w)
+            finally:
+                os._exit(1)                     # (never back into the run's code)
         to_child_r.close()
         from_child_w.close()
         self._pid = pid
@@ -120,6 +129,33 @@ class Finisher:
         for end in (self._to_child, self._from_child):
             end.close()                         # (the child reads EOF: it leaves)
         os.waitpid(pid, 0)
+
+
+_ahead: list = []
+
+
+@contextlib.contextmanager
+def ahead(rows: int):
+    """While in the block, the next :func:`started` for ``rows`` takes a Finisher forked
+    now (``ptetc run`` starts it before building the run, so that its warm-up also
+    overlaps the build); one not taken is ended when the block is left."""
+    finisher = Finisher(rows)
+    _ahead.append(finisher)
+    try:
+        yield finisher
+    finally:
+        if finisher in _ahead:
+            _ahead.remove(finisher)
+        finisher.close()
+
+
+def started(rows: int) -> Finisher:
+    """The Finisher forked :func:`ahead` for a run of ``rows`` log rows, else a new one."""
+    for finisher in _ahead:
+        if finisher.columns.shape[0] == rows:
+            _ahead.remove(finisher)
+            return finisher
+    return Finisher(rows)
 
 
 def warm_up() -> None:

@@ -34,7 +34,7 @@ from ptetc_fdm.scenario.references import AttitudeReference, SpeedReference, sig
 from ptetc_fdm.scenario.schema import DEG, Scenario, disturbance_error
 from ptetc_fdm.sim.effects import NETWORK_EVENT_COLUMNS, Effects, build_effects, network_events_bytes
 from ptetc_fdm.sim.effects import log_columns as effect_columns
-from ptetc_fdm.sim.finish import Finisher, Kept
+from ptetc_fdm.sim.finish import Kept, kept_rows, started
 from ptetc_fdm.sim.loop import BLOCK_STEPS, ArrayRecorder, run_closed_loop
 from ptetc_fdm.sim.rundir import RunDirectory
 from ptetc_fdm.sim.signals import StopSignals
@@ -541,8 +541,8 @@ def write_events(path: Path, rec: ArrayRecorder) -> None:
 
 def kept_array(setup: Setup) -> np.ndarray:
     """The shared array (logged rows, KEPT_COLUMNS) a run keeps its log columns in."""
-    rows = len(range(0, setup.grid.shape[0], setup.scenario.log_every)) * setup.scenario.n_uav
-    return shared_array((rows, len(KEPT_COLUMNS)))
+    return shared_array((kept_rows(setup.grid.shape[0], setup.scenario.log_every, setup.scenario.n_uav),
+                         len(KEPT_COLUMNS)))
 
 
 class _LogWriter:
@@ -727,8 +727,9 @@ def run(setup: Setup, out: Path, progress: bool = False, force: bool = False) ->
     """
     scen = setup.scenario
     signals = StopSignals()
-    kept = kept_array(setup)
-    with signals, RunDirectory(out, force) as rd, Finisher(kept) as finisher:
+    rows = kept_rows(setup.grid.shape[0], scen.log_every, scen.n_uav)
+    with signals, RunDirectory(out, force) as rd, started(rows) as finisher:
+        kept = finisher.columns
         plant = make_plant(setup.plant_kind, setup.params, scen.n_uav, scen.dt_s,
                            setup.environment, scen.aircraft, setup.actuators,
                            scen.wind_spec(), scen.n_steps)

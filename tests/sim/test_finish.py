@@ -82,3 +82,12 @@ def test_the_child_finishes_a_jsbsim_run(tmp_path, monkeypatch, plant):
     monkeypatch.setattr(finish, "can_fork", lambda: True)
     got, out = _run(tmp_path, "run", plant)
     assert got == summary_module.summarize(out)
+
+
+def test_a_finisher_started_ahead_is_taken_once_by_a_run_of_its_size(monkeypatch):
+    monkeypatch.setattr(finish, "can_fork", lambda: False)      # (no child needed to hand it over)
+    with finish.ahead(12) as early:
+        assert finish.started(11) is not early
+        assert finish.started(12) is early
+        later = finish.started(12)
+        assert later is not early and later.columns.shape == (12, len(summary_module.KEPT_COLUMNS))
