@@ -232,17 +232,21 @@ _PYTHON: dict = {}
 
 #: What compiling every kernel a run uses takes on the development machine (docs/performance.md).
 COMPILE_SECONDS = 15
+#: The line on stderr while kernels compile. Every command and process shares the cache
+#: (cache_dir); a first run's second process also compiles what the other plant's
+#: observation and the trim (validate, aircraft) call (sim/precompile.py); what is left
+#: to compile later is named (tests/test_jit.py checks that a second command compiles
+#: nothing).
+NOTICE = (f"ptetc: compiling kernels (first run only: ~{COMPILE_SECONDS} s once per machine, then every run "
+          f"and command loads them from the cache; the first run with the baseline law, actuators, sensors "
+          f"or a network, or the first on the analytic plant after JSBSim runs, compiles a few more)")
 _announcing = False
 
 
 def announce_compilation() -> None:
-    """Write one line on stderr when numba starts compiling a kernel for the first
+    """Write :data:`NOTICE` on stderr when numba starts compiling a kernel for the first
     time in this process (a fresh clone, or after an edit of a kernel source): loading
-    kernels from the cache says nothing. Installed once per process (cli.main, api).
-
-    Each kind of run compiles its own kernels and signatures once: validate's trim
-    (called from Python), the JSBSim plant's observation, actuators, sensors, a network,
-    the baseline law; so a cache warmed by other commands can still compile some."""
+    kernels from the cache says nothing. Installed once per process (cli.main, api)."""
     global _announcing
     if _announcing:
         return
@@ -256,9 +260,7 @@ def announce_compilation() -> None:
             if not Notice.said and not _quiet:
                 Notice.said = True
                 try:                            # (stderr as it is now; a notice never fails a run)
-                    print(f"ptetc: compiling kernels (once per machine for each kind of run, "
-                          f"~{COMPILE_SECONDS} s; later runs load them from the cache)",
-                          file=sys.stderr, flush=True)
+                    print(NOTICE, file=sys.stderr, flush=True)
                 except (OSError, ValueError):
                     pass
 

@@ -153,7 +153,7 @@ def test_one_line_while_kernels_compile_none_otherwise():
         return subprocess.run([sys.executable, "-c", _NOTICE, mode], capture_output=True,
                               text=True, check=True).stderr.splitlines()
     lines = stderr("compile")
-    assert len(lines) == 1 and lines[0].startswith("ptetc: compiling kernels (once per machine for each kind of run, ~")
+    assert lines == [jit.NOTICE] and lines[0].startswith("ptetc: compiling kernels (first run only: ~")
     assert stderr("nothing") == []
 
 

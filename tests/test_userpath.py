@@ -6,6 +6,7 @@ import pytest
 import yaml
 
 import ptetc_fdm
+from ptetc_fdm import jit
 from ptetc_fdm.cli import main
 from ptetc_fdm.data import data_path, named_file
 from ptetc_fdm.errors import ConfigError
@@ -147,7 +148,7 @@ def test_the_api_announces_compilation_once():
 
     err = subprocess.run([sys.executable, "-c", _API_NOTICE], capture_output=True, text=True, check=True,
                          timeout=600).stderr.splitlines()
-    assert len(err) == 1 and err[0].startswith("ptetc: compiling kernels (once per machine")
+    assert len(err) == 1 and err[0] == jit.NOTICE
 
 
 def test_sweep_changes_from_the_command_line():

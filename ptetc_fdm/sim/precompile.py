@@ -1,4 +1,5 @@
-"""A first run compiles the log writers' kernels (and the triggers') in a second process.
+"""A first run compiles the log writers' kernels (the triggers', and those of the other
+commands) in a second process.
 
 numba compiles one kernel at a time in a process (one compiler lock), and a first run
 (a fresh clone, or after an edit of a kernel source) spends most of its time
@@ -8,6 +9,9 @@ latter in a child process meanwhile, on the machine's other core, and then the
 triggers and the hold, which the core compiles last; they land in the cache, and the
 run loads them from there when it first needs them. A kernel the
 child has not finished by then is compiled by the run itself, as without the child.
+Last, the kernels that the other plant and the trim (``ptetc validate``, ``ptetc
+aircraft``) call from Python (a few seconds): so the commands after a first run, and
+the other plant's first run, find them in the cache too.
 """
 
 from __future__ import annotations
@@ -27,7 +31,11 @@ WAIT_S = 60.0
 
 
 def _kernels() -> tuple:
-    return record.format_rows, record.format_events, record._read_back_g10, fires, hold
+    from ptetc_fdm.aircraft.model import state_derivative
+    from ptetc_fdm.plants.jsbsim import _si_observation
+
+    return (record.format_rows, record.format_events, record._read_back_g10, fires, hold,
+            _si_observation, state_derivative)
 
 
 def cold() -> bool:
@@ -64,6 +72,20 @@ def compile_trigger_kernels() -> None:
         hold(fires(spec, u, held, True), u, held)
 
 
+def compile_command_kernels() -> None:
+    """JSBSimPlant's observation and the trim's eq. (1), with the argument types the
+    plant and :func:`ptetc_fdm.aircraft.trim.trim_level` pass them."""
+    from ptetc_fdm.aircraft.params import load_params
+    from ptetc_fdm.aircraft.trim import NoTrim, trim_level
+    from ptetc_fdm.plants.jsbsim import _si_observation
+
+    _si_observation(np.zeros(15), np.ones(15), np.zeros(15), np.array([6, 8], dtype=np.int64), np.zeros(2))
+    try:
+        trim_level(load_params(), 20.0)
+    except NoTrim:                              # (the paper's aircraft cannot: compiled all the same)
+        pass
+
+
 @contextlib.contextmanager
 def log_kernels_aside():
     """While in the block, the log kernels compile in a child process if they are not
@@ -93,3 +115,4 @@ def log_kernels_aside():
 if __name__ == "__main__":
     compile_log_kernels()
     compile_trigger_kernels()
+    compile_command_kernels()

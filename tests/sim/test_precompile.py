@@ -91,3 +91,32 @@ def test_a_cold_cache_starts_the_child_and_waits_for_it(monkeypatch):
     monkeypatch.setattr(precompile.os, "cpu_count", lambda: 1)
     with precompile.log_kernels_aside() as child:
         assert child is None
+
+
+def _cache_files(root):
+    return sorted(str(p.relative_to(root)) for p in root.rglob("*") if p.suffix in (".nbi", ".nbc"))
+
+
+def test_after_a_first_run_the_other_commands_compile_nothing(tmp_path):
+    """'first run only': with an empty cache, a run on the analytic plant compiles (and says
+    so, once); then validate, a run on JSBSim and a cross-check of both plants write no
+    kernel into the cache and say nothing (their kernels came from the first run's child)."""
+    cache = tmp_path / "cache"
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache)}
+
+    def ptetc(*args):
+        r = subprocess.run([sys.executable, "-m", "ptetc_fdm", *map(str, args)], env=env, cwd=os.getcwd(),
+                           capture_output=True, text=True, timeout=1200)
+        assert r.returncode == 0, r.stderr
+        return [line for line in r.stderr.splitlines() if "compiling kernels" in line]
+
+    short = ("--set", "duration_s=0.01")
+    assert ptetc("run", "scenarios/paper.yaml", "--plant", "analytic", *short, "--out", tmp_path / "a") == [jit.NOTICE]
+    first = _cache_files(cache)
+    assert any(name.startswith("plants_") and "_si_observation" in name for name in first)
+    assert any("state_derivative" in name for name in first)
+    for args in (("validate", "scenarios/paper.yaml"),
+                 ("run", "scenarios/paper.yaml", "--plant", "jsbsim", *short, "--out", tmp_path / "j"),
+                 ("crosscheck", "scenarios/crosscheck.yaml", *short, "--out", tmp_path / "x")):
+        assert ptetc(*args) == [], args
+        assert _cache_files(cache) == first, args
