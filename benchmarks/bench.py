@@ -17,7 +17,9 @@ kernels loaded from numba's cache) is measured in a fresh process.
 
 In fresh processes too (unless --no-cli): the end-to-end `ptetc run` of the scenario
 on both plants (loop, logs, summary, figures; wall time, as a ratio to F, and peak
-RSS), the first run with an empty numba cache (NUMBA_CACHE_DIR a new temporary
+RSS), and against it, each repetition right after it, `ptetc_fdm.simulate` of the
+same scenario in this (warm) process: "ptetc run - simulate" is what the command
+adds to the in-memory closed loop (start-up, files, summary, figures); the first run with an empty numba cache (NUMBA_CACHE_DIR a new temporary
 directory: every kernel a 0.05 s JSBSim run uses is compiled), and the peak RSS of the
 paper scenario over 60 s and 600 s on the analytic plant with log_every 100 (memory
 must not grow with the duration).
@@ -49,12 +51,14 @@ from ptetc_fdm.plants import make_plant  # noqa: E402
 from ptetc_fdm.sim.loop import ArrayRecorder, run_closed_loop  # noqa: E402
 
 TARGETS = {
-    "jsbsim_run / F": 1.5,
+    "jsbsim_run / F": 1.3,
     "analytic_run / F": 1.0,
     "per-UAV-step cost N=100 / N=3": 0.3,
     "logging / JSBSim run": 0.05,
     "start-up (s)": 3.0,
     "ptetc run --plant jsbsim / F": 1.5,
+    "ptetc run - simulate, jsbsim (s)": 1.5,
+    "ptetc run - simulate, analytic (s)": 1.5,
     "first run, empty cache (s)": 15.0,
     "peak RSS 600 s analytic (MB)": 400.0,
     "peak RSS 600 s / 60 s": 1.1,
@@ -231,16 +235,40 @@ def scenario_file(tmp: Path, seconds: float | None, log_every: int | None = None
     return path
 
 
-def cli_runs(tmp: Path, seconds: float | None, repeat: int) -> dict:
-    """End-to-end `ptetc run` per plant (best wall of ``repeat``, its peak RSS), the first
-    run with an empty cache, and the peak RSS over 60 s and 600 s (analytic, log_every 100)."""
-    ptetc = ["run"]
-    out = {}
+def simulated(scen_path: Path, plant: str) -> float:
+    """s of ``ptetc_fdm.simulate`` of the scenario file in this process (build and loop)."""
+    from ptetc_fdm import api
+
+    t0 = time.perf_counter()
+    res = api.simulate(api.load(scen_path), plant=plant)
+    elapsed = time.perf_counter() - t0
+    if not res.completed:
+        raise SystemExit(f"bench: the run stopped early: {res.meta['stop_reason']}")
+    return elapsed
+
+
+def run_overhead(tmp: Path, seconds: float | None, repeat: int) -> dict:
+    """{plant: (best wall of `ptetc run` in a fresh process, its peak RSS MB, best s of
+    simulate here)}, the two alternated run by run."""
     scen = scenario_file(tmp, seconds)
+    out = {}
     for plant in ("jsbsim", "analytic"):
-        runs = [child(ptetc + [str(scen), "--plant", plant, "--out", str(tmp / f"cli_{plant}_{r}"), "--quiet"])
-                for r in range(repeat)]                 # (a new directory each: a used --out is refused)
-        out[plant] = min(runs)
+        simulated(scen, plant)                          # (warm: kernels loaded)
+        runs, sims = [], []
+        for r in range(repeat):                         # (a new directory each: a used --out is refused)
+            runs.append(child(["run", str(scen), "--plant", plant, "--out", str(tmp / f"cli_{plant}_{r}"),
+                               "--quiet"]))
+            sims.append(simulated(scen, plant))
+        out[plant] = (*min(runs), min(sims))
+    return out
+
+
+def cli_runs(tmp: Path, seconds: float | None, repeat: int) -> dict:
+    """End-to-end `ptetc run` per plant (best wall of ``repeat``, its peak RSS, the best
+    simulate beside it: :func:`run_overhead`), the first run with an empty cache, and the
+    peak RSS over 60 s and 600 s (analytic, log_every 100)."""
+    ptetc = ["run"]
+    out = run_overhead(tmp, seconds, repeat)
     cold = []
     for r in range(repeat):                             # (a new, empty cache each)
         env = {**os.environ, "NUMBA_CACHE_DIR": tempfile.mkdtemp(prefix="ptetc_numba_cache_", dir=tmp)}
@@ -260,8 +288,12 @@ def main(argv=None) -> int:
     ap.add_argument("--no-startup", action="store_true", help="skip the fresh-process start-up")
     ap.add_argument("--no-cli", action="store_true",
                     help="skip the end-to-end CLI runs, the empty-cache compile and the memory runs")
+    ap.add_argument("--overhead-only", action="store_true",
+                    help="only the rows 'ptetc run - simulate' (both plants)")
     args = ap.parse_args(argv)
     duration = 10.0 if args.quick else None
+    if args.overhead_only:
+        return overhead_only(duration, args.repeat)
     scen = paper(duration)
     jsb = runner.build(scen, plant="jsbsim")
     ana = runner.build(scen, plant="analytic")
@@ -309,6 +341,8 @@ def main(argv=None) -> int:
         "logging / JSBSim run": t["jsb run"] / t["jsb loop"] - 1.0,
         "start-up (s)": st[0],
         "ptetc run --plant jsbsim / F": np.nan if cli is None else cli["jsbsim"][0] / t["F"],
+        "ptetc run - simulate, jsbsim (s)": np.nan if cli is None else cli["jsbsim"][0] - cli["jsbsim"][2],
+        "ptetc run - simulate, analytic (s)": np.nan if cli is None else cli["analytic"][0] - cli["analytic"][2],
         "first run, empty cache (s)": np.nan if cli is None else cli["cold"][0],
         "peak RSS 600 s analytic (MB)": np.nan if cli is None else cli[600.0][1],
         "peak RSS 600 s / 60 s": np.nan if cli is None else cli[600.0][1] / cli[60.0][1],
@@ -341,8 +375,9 @@ def main(argv=None) -> int:
     if cli is not None:
         print("  fresh processes (`ptetc run`, wall time and peak RSS):")
         for plant in ("jsbsim", "analytic"):
-            wall, rss = cli[plant]
+            wall, rss, sim = cli[plant]
             print(f"    ptetc run --plant {plant:8s} {wall:7.2f} s  = {wall / F:.2f} F   peak RSS {rss:6.0f} MB")
+            print(f"      simulate (warm process)      {sim:7.2f} s   ptetc run - simulate {wall - sim:5.2f} s")
         wall, rss = cli["cold"]
         print(f"    first run, empty numba cache (0.05 s, jsbsim) {wall:6.2f} s   peak RSS {rss:6.0f} MB")
         for seconds_long in (60.0, 600.0):
@@ -352,18 +387,37 @@ def main(argv=None) -> int:
     for (name, p), s in law_t.items():
         print(f"    {name:15s} {p:8s} {s:7.2f} s  {s * us:7.1f} us/step")
     print()
+    return verdict(got)
+
+
+def verdict(got: dict) -> int:
+    """Print each measured row against its target; 1 if one is missed, else 0."""
     failed = []
     for name, limit in TARGETS.items():
+        if name not in got:
+            continue
         value = got[name]
         if np.isnan(value):
-            print(f"  {name:32s}  skipped")
+            print(f"  {name:34s}  skipped")
             continue
         ok = value <= limit
         failed += [] if ok else [name]
-        print(f"  {name:32s} {value:7.3f}  target <= {limit:<5g} {'met' if ok else 'MISSED'}")
+        print(f"  {name:34s} {value:7.3f}  target <= {limit:<5g} {'met' if ok else 'MISSED'}")
     print()
     print("all targets met" if not failed else f"targets missed: {', '.join(failed)}")
     return 1 if failed else 0
+
+
+def overhead_only(duration, repeat: int) -> int:
+    """--overhead-only: `ptetc run` in fresh processes against simulate here, both plants."""
+    tmp = Path(tempfile.mkdtemp(prefix="ptetc_bench_"))
+    got = {}
+    for plant, (wall, rss, sim) in run_overhead(tmp, duration, repeat).items():
+        print(f"  ptetc run --plant {plant:8s} {wall:6.2f} s (peak RSS {rss:4.0f} MB), simulate {sim:6.2f} s: "
+              f"ptetc run - simulate {wall - sim:5.2f} s")
+        got[f"ptetc run - simulate, {plant} (s)"] = wall - sim
+    print()
+    return verdict(got)
 
 
 if __name__ == "__main__":
