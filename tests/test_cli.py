@@ -1,6 +1,8 @@
 """The command line: one-line argparse errors, --version, and `validate` making every check
 `run` makes (run refusing at the same points, before any run directory exists)."""
 
+from pathlib import Path
+
 import pytest
 import yaml
 
@@ -8,6 +10,7 @@ from ptetc_fdm import __version__
 from ptetc_fdm.cli import main
 
 PAPER = yaml.safe_load(open("scenarios/paper.yaml"))
+PAPER_PATH = Path("scenarios/paper.yaml").resolve()
 
 
 def variant(tmp_path, changes: dict, base=PAPER, name="s.yaml"):
@@ -277,3 +280,115 @@ def test_every_command_that_writes_refuses_an_unusable_out_as_run_does(tmp_path,
               "under a file": f"{f} is not a directory"}[kind]
     assert err == [f"ptetc: error: {out}: {reason}"]
     assert f.read_text() == "x" and list(real.iterdir()) == []
+
+
+_FLYING = {
+    "run": ["run", "scenarios/minimal.yaml", "--quiet"],
+    "validate": ["validate", "scenarios/minimal.yaml"],
+    "compare": ["compare", "scenarios/minimal.yaml", "--quiet"],
+    "ladder": ["ladder", "scenarios/minimal.yaml", "--quiet"],
+    "breaking": ["breaking", "scenarios/minimal.yaml", "--param", "triggers.thrust_N.a_rel", "--range", "0.1",
+                 "0.9", "--claim", "bands", "--quiet"],
+    "crosscheck": ["crosscheck", "scenarios/crosscheck.yaml", "--no-plots"],
+}
+
+
+@pytest.mark.parametrize("command", sorted(_FLYING))
+def test_aircraft_option_refuses_an_unknown_name_in_one_line(tmp_path, capsys, command):
+    """--aircraft NAME is --set aircraft=NAME: an unknown aircraft or a path is one line naming
+    the file, the option and the field, exit 2, nothing written."""
+    out = tmp_path / "out"
+    extra = [] if command == "validate" else ["--out", str(out)]
+    for name, reason in (("nosuch", "not found: no nosuch/coefficients.yaml"), ("../x", "not a path")):
+        assert main(_FLYING[command] + extra + ["--aircraft", name]) == 2
+        (line,) = errors(capsys)
+        assert f"(with --aircraft): aircraft: " in line and reason in line, line
+    assert not out.exists()
+
+
+def test_sweep_aircraft_option_refuses_an_unknown_name_and_an_aircraft_axis(tmp_path, capsys):
+    """sweep --aircraft is added to the file's set:; an unknown name is refused before any member
+    flies, and a set: path that is also an axis (the axis would replace it) is refused."""
+    out = tmp_path / "out"
+    assert main(["sweep", "scenarios/sweeps/thresholds.yaml", "--out", str(out), "--aircraft", "nosuch"]) == 2
+    (line,) = errors(capsys)
+    assert "set: aircraft: not found: no nosuch/coefficients.yaml" in line
+    sweep = tmp_path / "s.yaml"
+    sweep.write_text(f"name: s\nbase: {PAPER_PATH}\nset: {{aircraft: ptetc_uav}}\n"
+                     "axes:\n  - {path: aircraft, values: [ptetc_uav, ptetc_uav_actuated]}\n")
+    assert main(["sweep", str(sweep), "--out", str(out)]) == 2
+    (line,) = errors(capsys)
+    assert line.endswith("set: aircraft is also an axis (give it in one place)"), line
+    assert not out.exists()
+
+
+def test_aircraft_option_is_set_aircraft(tmp_path, capsys):
+    """The same scenario as --set aircraft=NAME (validate passes, run flies it: the same bytes),
+    and a --set after it still applies; compare --resume cannot tell runs on another aircraft."""
+    import argparse
+
+    from ptetc_fdm.cli import _scenario
+
+    ns = dict(scenario="scenarios/minimal.yaml", law=None)
+    a = _scenario(argparse.Namespace(**ns, aircraft="ptetc_uav_actuated", set=["duration_s=0.2"]))
+    b = _scenario(argparse.Namespace(**ns, aircraft=None, set=["aircraft=ptetc_uav_actuated", "duration_s=0.2"]))
+    assert a == b and a.aircraft == "ptetc_uav_actuated" and a.duration_s == 0.2
+    assert main(["validate", "scenarios/minimal.yaml", "--aircraft", "ptetc_uav_actuated"]) == 0
+    assert "OK for run" in capsys.readouterr().out
+    logs = []
+    for option in (["--aircraft", "ptetc_uav_actuated"], ["--set", "aircraft=ptetc_uav_actuated"]):
+        out = tmp_path / option[0].strip("-")
+        assert main(["run", "scenarios/minimal.yaml", "--set", "duration_s=0.05", "--out", str(out)] + option) == 0
+        logs.append((out / "log.csv").read_bytes())
+    assert logs[0] == logs[1]
+    assert b"Tx_applied_N" in logs[0].splitlines()[0]       # the actuated aircraft's columns
+    capsys.readouterr()                 # (the runs' output: a first run's compile notice on stderr)
+    assert main(["compare", "scenarios/minimal.yaml", "--out", str(tmp_path / "c"), "--resume",
+                 "--aircraft", "ptetc_uav"]) == 2
+    assert errors(capsys) == ["ptetc: error: --resume: cannot tell earlier runs from runs with these --aircraft"]
+
+
+@pytest.mark.parametrize("command", ["validate", "run"])
+def test_a_reference_outside_the_aircraft_envelope_is_one_line(tmp_path, capsys, command):
+    """No trim at a commanded speed (the paper's 60 m/s on the Aerosonde): validate and run
+    alike, one line naming the file and reference.speed_mps, exit 2, nothing written."""
+    out = tmp_path / "out"
+    argv = [command, "scenarios/aerosonde.yaml", "--set", "reference.speed_mps=40"]
+    for i in range(3):          # bands that hold 40 m/s: the envelope is the one refusal
+        argv += ["--set", f"uavs.{i}.bands.speed_mps={{lower: 0.0, upper: 100.0}}"]
+    assert main(argv + ([] if command == "validate" else ["--out", str(out)])) == 2
+    (line,) = errors(capsys)
+    assert line.startswith("ptetc: error: scenarios/aerosonde.yaml: reference.speed_mps: commands 40 m/s at t = 0 s, "
+                           "outside the level-flight envelope of aerosonde (13.83 .. 32.6 m/s): no trim there"), line
+
+
+AEROSONDE_TABLE = open("aircraft/aerosonde/coefficients.yaml").read()
+
+
+def _short_J(text):
+    start = text.index("  J:\n    value: [")
+    return text[:start] + "  J:\n    value: [0, 1" + text[text.index("]", start):]
+
+
+@pytest.mark.parametrize("old,new,field", [
+    ("0.375, 0.4, 0.425,", "0.375, 0.35, 0.425,", "tables.J.value[16]"),         # not monotone
+    ("0.375, 0.4, 0.425,", "0.375, .nan, 0.425,", "tables.J.value[16]"),         # NaN
+    (None, _short_J, "tables.J.value"),                                          # wrong length
+    ("V_max: {value: 44.4,", "V_max: {value: 11.1,", "propulsion"),           # no trim thrust
+    ("KV: {value: 145.0,", "KV: {value: 100.0,", "propulsion"),               # too slow a motor for 25 m/s
+])
+@pytest.mark.parametrize("command", ["validate", "run"])
+def test_bad_aerosonde_table_one_line_exit_2(tmp_path, capsys, command, old, new, field):
+    """A malformed coefficient file: one line naming file and field, exit 2, nothing written."""
+    assert old is None or old in AEROSONDE_TABLE
+    folder = tmp_path / "planes" / "bad"
+    folder.mkdir(parents=True)
+    (folder / "coefficients.yaml").write_text(new(AEROSONDE_TABLE) if old is None
+                                              else AEROSONDE_TABLE.replace(old, new, 1))
+    out = tmp_path / "out"
+    argv = [command, "scenarios/minimal.yaml", "--aircraft-dir", str(tmp_path / "planes"),
+            "--set", "aircraft=bad"] + (["--out", str(out)] if command == "run" else [])
+    assert main(argv) == 2
+    lines = errors(capsys)
+    assert len(lines) == 1 and f"coefficients.yaml: {field}" in lines[0], lines
+    assert not out.exists()

@@ -23,6 +23,10 @@ The runs, each in its own directory under OUT (the usual run directories):
     wind-*/, crosscheck-wind-*/
                       the wind study (studies/wind.py: claims per turbulence level, cross-check
                       under wind, turbulence spectra)
+    aerosonde/        the Aerosonde's card; scenarios/aerosonde.yaml, both plants, the paper's gains and
+                      the airframe's; `ptetc ladder scenarios/aerosonde_realistic.yaml --runs relative`
+                      (studies/aerosonde.py)
+    modelerror/       the Aerosonde's open-loop model error, twin against JSBSim (studies/modelerror.py)
     sweep-*/          `ptetc sweep scenarios/sweeps/<name>.yaml` (SWEEPS), after the others, on a
                       LocalCluster of --jobs workers (members done are kept); sweep-laws/ is the
                       survival study of docs/laws.md (studies/laws.py)
@@ -52,9 +56,11 @@ from pathlib import Path
 
 from ptetc_fdm.errors import ConfigError
 from ptetc_fdm.studies import actuators as A
+from ptetc_fdm.studies import aerosonde as _aerosonde
 from ptetc_fdm.studies import breaking as B
 from ptetc_fdm.studies import compare as C
 from ptetc_fdm.studies import laws as _laws
+from ptetc_fdm.studies import modelerror as _modelerror
 from ptetc_fdm.studies import realistic as R
 from ptetc_fdm.studies import stress as S
 from ptetc_fdm.studies import wind as _wind
@@ -79,12 +85,14 @@ LIMITS_DIR = "actuators"
 BREAKING_DIR = "breaking"
 #: Sweeps (docs/sweeps.md): name -> sweep file under the scenarios folder.
 SWEEPS = {"paper-ensemble": "sweeps/paper-ensemble.yaml", "thresholds": "sweeps/thresholds.yaml",
-          "laws": "sweeps/laws.yaml"}
+          "laws": "sweeps/laws.yaml", "laws-aerosonde": "sweeps/laws-aerosonde.yaml"}
 REALISTIC_DIR = "realistic"
 #: Figures of the docs (--figures DIR): file name -> its source under OUT.
 FIGURES = {"paper_jsbsim_errors.png": "paper-matched/figures/fig3_errors_jsbsim.png",
            "funnel_analytic_states.png": "funnel/figures/fig3_states_analytic.png",
-           "aircraft_poles.png": "aircraft/poles.png"}
+           "aircraft_poles.png": "aircraft/poles.png",
+           "aerosonde_modelerror.png": "modelerror/modelerror.png"}
+MODELERROR_DIR = "modelerror"
 PLANT_LABEL = {("analytic", "analytic"): "analytic", ("jsbsim", "matched"): "JSBSim matched",
                ("jsbsim", "standard"): "JSBSim standard"}
 VAR_NAME = {"V": "speed", "phi": "roll", "theta": "pitch", "psi": "yaw"}
@@ -143,6 +151,9 @@ def tasks(scenarios: Path, out: Path) -> list[tuple]:
     rest += [(B.study_task, (str(scenarios / "paper.yaml"), name, str(out / BREAKING_DIR / name)))
              for name in B.ACTUATOR_STUDIES]
     rest += R.tasks(scenarios, out / REALISTIC_DIR)
+    rest += [(_aerosonde.card_task, (str(out),))] + _aerosonde.tasks(scenarios, out)
+    rest += [(_aerosonde.ladder_task, (str(scenarios), str(out)))]
+    rest += [(_modelerror.task, (str(out / MODELERROR_DIR),))]
     return slow + rest + runs["networked"] + runs["funnel"] + _wind.tasks(scenarios, out, _crosscheck)
 
 
@@ -183,6 +194,9 @@ def run_sweeps(scenarios: Path, out: Path, jobs: int = 2) -> None:
         counts = engine.run(spec.load(scenarios / file), out / f"sweep-{name}", workers=jobs, progress=False)
         report.write_report(out / f"sweep-{name}")
         print(f"[{time.perf_counter() - t0:.0f} s] {out}/sweep-{name}: {counts}", flush=True)
+    for gains in _aerosonde.GAINS:          # the Aerosonde mission's ensembles (studies/aerosonde.py)
+        res = _aerosonde.ensemble_task(str(scenarios), str(out), gains, jobs)
+        print(f"{res['dir']}: {res['status']}" + (f" ({res['message']})" if res["message"] else ""), flush=True)
 
 
 # ---------------------------------------------------------------- results.json
@@ -268,7 +282,8 @@ def collect(out: Path) -> dict:
             "actuator_limits": A.collect(out / LIMITS_DIR),
             "realistic": R.collect(out / REALISTIC_DIR),
             "network": network, "breaking": B.collect(out / BREAKING_DIR),
-            "wind": _wind.collect(out), "sweeps": sweeps, "laws": _laws.collect(out / f"sweep-{_laws.SWEEP}")}
+            "wind": _wind.collect(out), "sweeps": sweeps, "laws": _laws.collect(out / f"sweep-{_laws.SWEEP}"),
+            "modelerror": _modelerror.collect(out / MODELERROR_DIR), **_aerosonde.collect_all(out)}
 
 
 # ---------------------------------------------------------------- formatting
@@ -736,8 +751,10 @@ REGIONS = {
     "sweep-thresholds": region_sweep_thresholds,
     "realistic": region_realistic,
     "laws-survival": lambda data: _laws.table(data.get("laws")),
+    "aerosonde-modelerror": lambda data: _modelerror.table_markdown(data.get("modelerror")),
 }
 REGIONS.update(_wind.REGIONS)
+REGIONS.update(_aerosonde.REGIONS)
 FIGURES.update(_wind.FIGURES)
 
 
