@@ -52,36 +52,6 @@ def test_the_child_compiles_what_a_run_calls(tmp_path, monkeypatch):
         assert types <= seen[name], name
 
 
-_CORE_AFTER_CHILD = r"""
-from numba.core import event
-from ptetc_fdm.plants import make_plant
-from ptetc_fdm.scenario import schema as scenario
-from ptetc_fdm.sim import precompile, runner
-precompile.compile_trigger_kernels()
-names = []
-class Seen(event.Listener):
-    def on_start(self, ev):
-        names.append(ev.data["dispatcher"].py_func.__name__)
-    def on_end(self, ev):
-        pass
-event.register("numba:compile", Seen())
-scen = scenario.load("scenarios/paper.yaml").with_changes(duration_s=0.01)
-setup = runner.build(scen, plant="analytic")
-runner.fly(setup, make_plant("analytic", setup.params, scen.n_uav, scen.dt_s), {out!r})
-print(" ".join(names))
-"""
-
-
-def test_the_core_loads_the_triggers_the_child_compiled(tmp_path):
-    """With an empty cache: after compile_trigger_kernels, a run compiles its core and the
-    law but not fires or hold (the child's argument types are the core's)."""
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
-    out = subprocess.run([sys.executable, "-c", _CORE_AFTER_CHILD.format(out=str(tmp_path))],
-                         env=env, capture_output=True, text=True, check=True)
-    compiled = set(out.stdout.split())
-    assert {"step_core", "control_step"} <= compiled and not {"fires", "hold"} & compiled
-
-
 def test_a_cold_cache_starts_the_child_and_waits_for_it(monkeypatch):
     monkeypatch.setattr(precompile, "cold", lambda: True)
     monkeypatch.setattr(precompile.os, "cpu_count", lambda: 2)
@@ -99,7 +69,7 @@ def _cache_files(root):
 
 def test_after_a_first_run_the_other_commands_compile_nothing(tmp_path):
     """'first run only': with an empty cache, a run on the analytic plant compiles (and says
-    so, once); then validate, a run on JSBSim and a cross-check of both plants write no
+    so, once; its core loads the trigger kernels its second process compiled); then validate, a run on JSBSim and a cross-check of both plants write no
     kernel into the cache and say nothing (their kernels came from the first run's child)."""
     cache = tmp_path / "cache"
     env = {**os.environ, "NUMBA_CACHE_DIR": str(cache)}
@@ -115,6 +85,10 @@ def test_after_a_first_run_the_other_commands_compile_nothing(tmp_path):
     first = _cache_files(cache)
     assert any(name.startswith("plants_") and "_si_observation" in name for name in first)
     assert any("state_derivative" in name for name in first)
+    # the run's core took fires and hold as the second process compiled them: the two
+    # signatures of compile_trigger_kernels (shapes (N,) and (N, 3)), no third of the core's own
+    for kernel in ("fires", "hold"):
+        assert len([n for n in first if f".{kernel}-" in n and n.endswith(".nbc")]) == 2, (kernel, first)
     for args in (("validate", "scenarios/paper.yaml"),
                  ("run", "scenarios/paper.yaml", "--plant", "jsbsim", *short, "--out", tmp_path / "j"),
                  ("crosscheck", "scenarios/crosscheck.yaml", *short, "--out", tmp_path / "x")):
