@@ -250,7 +250,7 @@ def _study_options(p, suffix: str) -> None:
     p.add_argument("--plants", help="comma-separated subset of analytic,jsbsim (default both)")
     p.add_argument("--report-only", action="store_true",
                    help="do not run: write the report from the run directories already in --out")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    _quiet_option(p)
     _law_option(p)
     _aircraft_dir_option(p)
     _add_set(p)
@@ -420,6 +420,11 @@ def _breaking(args) -> int:
 def _aircraft_dir_option(p) -> None:
     p.add_argument("--aircraft-dir", action="append", default=[], metavar="DIR",
                    help="a folder of aircraft (<name>/coefficients.yaml), searched first; repeatable")
+def _quiet_option(p) -> None:
+    p.add_argument("--quiet", action="store_true", help="print nothing but errors (no progress bar, "
+                                                         "report, summary or compile notice)")
+
+
 def _add_set(p) -> None:
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="change a scenario field: a dotted path (triggers.thrust_N.a_rel, "
@@ -453,6 +458,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-plots", action="store_true", help="skip the overlay figures")
     p.add_argument("--attribute", action="store_true",
                    help="go from the matched to the standard environment one effect at a time")
+    _quiet_option(p)
     _aircraft_dir_option(p)
     _add_set(p)
     p.set_defaults(func=_crosscheck)
@@ -466,8 +472,7 @@ def build_parser() -> argparse.ArgumentParser:
     _law_option(p)
     p.add_argument("--force", action="store_true",
                    help="replace the run directory at --out (never a directory that is not one)")
-    p.add_argument("--quiet", action="store_true", help="print nothing but errors (no progress bar, "
-                                                         "summary or compile notice)")
+    _quiet_option(p)
     p.add_argument("--max-log-size", metavar="SIZE",
                    help="refuse a run whose log.csv would be larger (bytes, or with k, M, G, T; "
                         "default $PTETC_MAX_LOG_BYTES, else 2G)")
@@ -503,6 +508,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--force", action="store_true", help="replace an existing --out file (never a symlink)")
     p.add_argument("--origin", metavar="LAT,LON[,H]",
                    help="geodetic position of the NED origin, deg, deg, m (default 0,0,0: JSBSim's start point)")
+    _quiet_option(p)
     p.set_defaults(func=_export)
 
     p = sub.add_parser("compare", help="{analytic, jsbsim} x {periodic, fixed, relative} and the "
@@ -535,7 +541,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--threshold", type=float, help="the bound of the *-after-tc claims (default: the "
                    "settling band)")
     p.add_argument("--out", help="output folder (default runs/<name>-breaking)")
-    p.add_argument("--quiet", action="store_true", help="no line per run")
+    _quiet_option(p)
     p.add_argument("--members", type=int, default=0, metavar="M",
                    help="fly each probe as M members (seeds from the scenario's seed) and bisect where "
                         "P(claim holds) crosses 50 %% (default 0: one run per probe)")
@@ -558,7 +564,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plants", help="comma-separated subset of analytic,jsbsim (replaces plants:)")
     p.add_argument("--law", action="append", metavar="LAW",
                    help="a law to fly, as controller.law (docs/controllers.md); repeatable (replaces controllers:)")
-    p.add_argument("--quiet", action="store_true", help="no progress bar, no dashboard line")
+    _quiet_option(p)
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="change a field of every member (added to the sweep file's set:); repeatable")
     p.set_defaults(func=_sweep)
@@ -582,6 +588,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="only this rate convention (default both)")
     p.add_argument("--dt", type=float, default=0.001, help="plant step for the integrator margins, s (default 0.001)")
     p.add_argument("--out", help="output folder for card.md, card.json, poles.png (default runs/aircraft-<name>)")
+    _quiet_option(p)
     _aircraft_dir_option(p)
     p.set_defaults(func=_aircraft)
 
@@ -607,9 +614,32 @@ def _parse(argv: list[str] | None) -> argparse.Namespace:
     return args
 
 
+@contextlib.contextmanager
+def _quiet():
+    """--quiet: nothing on stdout while in the block, from this process or its children
+    (file descriptor 1 on the null device; sys.stdout too, for a caller's capture), and no
+    compile notice; errors and warnings stay on stderr."""
+    from ptetc_fdm.jit import no_compile_notice
+
+    sys.stdout.flush()
+    saved = None
+    with open(os.devnull, "w") as null, contextlib.redirect_stdout(null), no_compile_notice():
+        try:
+            saved = os.dup(1)
+            os.dup2(null.fileno(), 1)
+        except OSError:                     # no descriptor 1 (a daemon): sys.stdout alone
+            saved = None
+        try:
+            yield
+        finally:
+            if saved is not None:
+                os.dup2(saved, 1)
+                os.close(saved)
+
+
 def main(argv: list[str] | None = None) -> int:
     from ptetc_fdm.aircraft.params import searching
-    from ptetc_fdm.jit import announce_compilation, no_compile_notice
+    from ptetc_fdm.jit import announce_compilation
 
     try:
         args = _parse(argv)
@@ -617,7 +647,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"ptetc: error: {exc}", file=sys.stderr)
         return 2
     announce_compilation()
-    quiet = no_compile_notice() if args.command == "run" and args.quiet else contextlib.nullcontext()
+    quiet = _quiet() if getattr(args, "quiet", False) else contextlib.nullcontext()
     try:
         with searching(getattr(args, "aircraft_dir", [])), quiet:
             return args.func(args)

@@ -82,7 +82,52 @@ def test_aircraft_card_command(tmp_path, capsys):
     assert "| 40 | short period | -2.987 ± 8.048j |" in text
     assert sorted(p.name for p in out.iterdir()) == ["card.json", "card.md", "poles.png"]
     assert main(["aircraft", "--speed", "-3", "--out", str(out)]) == 2
-    assert capsys.readouterr().err.strip() == "ptetc: error: --speed: must be a finite speed > 0 m/s, got -3"
+    assert capsys.readouterr().err.strip().startswith("ptetc: error: --speed: must be a flight speed from 1 to "
+                                                      "300 m/s")
+    assert main(["aircraft", "--speed", "40", "--rate-convention", "per_rad_s", "--out", str(tmp_path / "q"),
+                 "--quiet"]) == 0
+    assert capsys.readouterr() == ("", "")
+
+
+@pytest.mark.parametrize("command", ["run", "compare", "ladder", "breaking", "sweep", "crosscheck", "aircraft",
+                                     "export"])
+def test_every_study_command_takes_quiet(command):
+    """--quiet: main runs the command inside cli._quiet (nothing but errors)."""
+    from ptetc_fdm.cli import build_parser
+
+    argv = {"breaking": ["breaking", "s.yaml", "--param", "p", "--range", "0", "1", "--claim", "bands"],
+            "aircraft": ["aircraft"], "export": ["export", "run", "--format", "csv"]}.get(command, [command, "s.yaml"])
+    args = build_parser().parse_args(argv + ["--quiet"])
+    assert args.quiet is True
+
+
+def test_quiet_silences_this_process_and_its_children(capfd):
+    """The fd-level redirect: a child writing to its stdout (a worker, a forked writer) prints
+    nothing; stderr stays; stdout is back afterwards."""
+    import subprocess
+    import sys
+
+    from ptetc_fdm.cli import _quiet
+
+    with _quiet():
+        print("from python")
+        subprocess.run([sys.executable, "-c", "print('from a child')"], check=True)
+        print("an error", file=sys.stderr)
+    print("after")
+    out, err = capfd.readouterr()
+    assert out == "after\n" and err == "an error\n"
+
+
+def test_export_quiet_prints_nothing(tmp_path, capfd):
+    from ptetc_fdm import api
+    from ptetc_fdm.scenario import schema
+
+    scen = schema.load("scenarios/paper.yaml").with_changes({"duration_s": 0.01, "plant": "analytic"})
+    api.run(api.build(scen), tmp_path / "run", progress=False)
+    capfd.readouterr()
+    assert main(["export", str(tmp_path / "run"), "--format", "csv", "--out", str(tmp_path / "t.csv"),
+                 "--quiet"]) == 0
+    assert capfd.readouterr() == ("", "") and (tmp_path / "t.csv").stat().st_size > 0
 
 
 # Each passes load() and fails in build(): validate must find it, and run refuse it the same way.

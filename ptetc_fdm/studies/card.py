@@ -51,6 +51,11 @@ def _assessment(setup: dict, lam: complex) -> dict:
 
 #: Speeds (m/s) scanned for the speed limits: the fastest mode on a 1 m/s grid.
 LIMIT_GRID_MPS = np.arange(5.0, 301.0, 1.0)
+#: The speeds (m/s) and plant steps (s) a card is made for: below 1 m/s the aerodynamics
+#: vanish, above the scan's 300 m/s the incompressible table means nothing; a step beyond
+#: 0.1 s is no plant step of this bench (its fastest modes are ~100/s).
+SPEED_RANGE_MPS = (1.0, float(LIMIT_GRID_MPS[-1]))
+DT_RANGE_S = (1e-6, 0.1)
 
 
 def speed_limits(p, setups, dt: float) -> list[float]:
@@ -117,10 +122,16 @@ def _jsbsim_comparison(p, t, a) -> dict:
 
 def build(aircraft: str = "ptetc_uav", speeds=DEFAULT_SPEEDS_MPS, conventions=RATE_CONVENTIONS,
           dt: float = 0.001, jsbsim: bool = True) -> dict:
-    """The card as a dict (card.json). ConfigError for a speed that is not finite and > 0."""
+    """The card as a dict (card.json). ConfigError for a speed outside SPEED_RANGE_MPS or a
+    step outside DT_RANGE_S (NaN included): no meaningful card there."""
+    lo, hi = SPEED_RANGE_MPS
     for v in speeds:
-        if not (math.isfinite(v) and v > 0):
-            raise ConfigError("--speed", "", f"must be a finite speed > 0 m/s, got {v:g}")
+        if not lo <= v <= hi:
+            raise ConfigError("--speed", "", f"must be a flight speed from {lo:g} to {hi:g} m/s (the "
+                              f"speed-limit scan's top; the table has no compressibility), got {v:g}")
+    if not DT_RANGE_S[0] <= dt <= DT_RANGE_S[1]:
+        raise ConfigError("--dt", "", f"must be a plant step from {DT_RANGE_S[0]:g} to {DT_RANGE_S[1]:g} s, "
+                          f"got {dt:g}")
     path = coefficient_file(aircraft)
     card = {"aircraft": aircraft, "dt_s": dt, "alpha_max_deg": math.degrees(trim.ALPHA_MAX_RAD),
             "accuracy": integrators.ACCURACY, "A_B_rows": list(STATE_NAMES), "B_columns": list(linear.INPUT_NAMES),
@@ -244,7 +255,8 @@ def plot_poles(card: dict, path: Path) -> None:
         ax.set_ylabel("Im lambda (1/s)")
         ax.set_title(f"{card['aircraft']}, rate_convention {conv}")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8)
+        if ax.get_legend_handles_labels()[0]:   # (no speed with a trim: no modes, no legend)
+            ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -37,3 +37,24 @@ def test_scenario_warning():
     assert card.scenario_warning(paper) is None
     line = card.scenario_warning(paper.with_changes({"dt_s": 0.004}))
     assert "\n" not in line and "analytic (rk4 at dt/1): unstable" in line and "jsbsim matched" in line
+
+
+@pytest.mark.parametrize("speed", [0.0, -20.0, math.inf, 1e-9, 5000.0, 1e6])
+def test_speeds_without_a_meaningful_card_are_refused(speed):
+    """Before: 1e6 m/s gave a card of factors 1e48, 1e-9 m/s one of untrimmed modes."""
+    with pytest.raises(ConfigError, match="--speed: must be a flight speed from 1 to 300 m/s"):
+        card.build(speeds=(speed,), conventions=("per_rad_s",), jsbsim=False)
+
+
+@pytest.mark.parametrize("dt", [0.0, -0.001, math.nan, 1e-12, 1.0, 10.0])
+def test_steps_without_a_meaningful_card_are_refused(dt):
+    with pytest.raises(ConfigError, match="--dt: must be a plant step from 1e-06 to 0.1 s"):
+        card.build(speeds=(20.0,), conventions=("per_rad_s",), dt=dt, jsbsim=False)
+
+
+def test_a_card_of_untrimmed_speeds_only_draws_no_empty_legend(tmp_path, recwarn):
+    """Before: matplotlib's 'No artists with labels' warning on stderr (ptetc aircraft --speed 25)."""
+    c = card.build(speeds=(25.0,), conventions=("per_rad_s",), jsbsim=False)
+    card.write(c, tmp_path)
+    assert (tmp_path / "poles.png").stat().st_size > 0
+    assert not [w for w in recwarn if "legend" in str(w.message)]
