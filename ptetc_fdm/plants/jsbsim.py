@@ -430,11 +430,13 @@ class JSBSimPlant(Plant):
                  frames: bool = False) -> None:
         """Fly the wind of ``spec`` (:class:`ptetc_fdm.world.wind.WindSpec`) with JSBSim's own
         models (steady wind, cosine gust, turbulence; :class:`_WindFrames`). A series in the
-        spec is the analytic plant's and is not used here; ``n_steps`` is not needed.
+        spec (the analytic plant's) is refused, never ignored; ``n_steps`` is not needed.
         ``record``: keep ``wind_record`` (the wind JSBSim applied at every returned state);
         ``frames``: keep the wind of every frame as well (:meth:`frame_wind`)."""
         self.record = record
         tb = spec.turbulence
+        if spec.series is not None:
+            raise ConfigError("JSBSimPlant", "wind.series", "JSBSim flies its own wind models, not a series")
         if tb is not None and tb.scale_lengths_m is not None:
             raise ConfigError("JSBSimPlant", "wind.turbulence.scale_lengths_m",
                               "JSBSim takes the scale lengths from the altitude: leave them null")

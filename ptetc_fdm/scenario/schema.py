@@ -555,8 +555,10 @@ class Scenario(_Strict):
         return x0
 
     def wind_spec(self):
-        """The world's WindSpec of the wind section (None: still air)."""
-        return None if self.wind is None else self.wind.spec(self.source, self.n_uav, self.seed)
+        """The world's WindSpec of the wind section (None: still air); a series file must be
+        the steps of dt_s from 0 and cover the run."""
+        return None if self.wind is None else self.wind.spec(self.source, self.n_uav, self.seed,
+                                                             self.dt_s, self.duration_s)
 
     def with_changes(self, changes: dict | None = None, /, **fields) -> "Scenario":
         """A copy with some fields changed, validated again as a file would be.

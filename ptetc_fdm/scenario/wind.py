@@ -94,7 +94,8 @@ class Wind(_Strict):
     series: str | None = Field(
         default=None, description="wind series file (CSV or Parquet: t_s, uav, wind_{n,e,d}_mps, "
         "{p,q,r}_turb_radps, e.g. wind.csv of a JSBSim run) the analytic plant flies instead of its own "
-        "generator; relative to the scenario file")
+        "generator: rows the steps of dt_s from 0 (not interpolated) covering the run; relative to the "
+        "scenario file; refused on the JSBSim plant and by the cross-check (JSBSim flies its own models)")
 
     @field_validator("steady_ned_mps")
     @classmethod
@@ -123,9 +124,10 @@ class Wind(_Strict):
             w = w + W.Gust(g.start_s, g.duration_s, g.amplitude_mps, g.unit()).sample(np.zeros(1))[0]
         return w
 
-    def spec(self, source: str, n_uav: int, seed: int):
+    def spec(self, source: str, n_uav: int, seed: int, dt: float | None = None, duration: float | None = None):
         """The world's :class:`ptetc_fdm.world.wind.WindSpec` of this section (the series file,
-        if any, read relative to the scenario file ``source``)."""
+        if any, read relative to the scenario file ``source``; with ``dt`` and ``duration``, s,
+        it must be that grid from 0 and cover the run)."""
         from pathlib import Path
 
         from ptetc_fdm.expressions import parse
@@ -143,5 +145,5 @@ class Wind(_Strict):
             path = Path(self.series)
             if not path.is_absolute() and source != "<memory>":
                 path = Path(source).parent / path
-            series = W.read_series(path, n_uav)
+            series = W.read_series(path, n_uav, dt, duration)
         return W.WindSpec(steady, gusts, turb, series)

@@ -383,8 +383,12 @@ def _command_filtered(scenario: Scenario, law, actuators):
 
 
 def check_wind(scenario: Scenario, plant: str) -> None:
-    """The wind section as the plant will fly it (its series file read); JSBSim takes the
-    turbulence scale lengths from the altitude and refuses given ones."""
+    """The wind section as the plant will fly it (its series file read and checked against
+    the run's grid); JSBSim flies its own models: it refuses a series file and takes the
+    turbulence scale lengths from the altitude, refusing given ones."""
+    if plant == "jsbsim" and scenario.wind is not None and scenario.wind.series is not None:
+        raise ConfigError(scenario.source, "wind.series", "JSBSim flies its own wind models, not a series "
+                          "file (the analytic plant's): leave it null on --plant jsbsim")
     spec = scenario.wind_spec()
     if plant == "jsbsim" and spec is not None and spec.turbulence is not None \
             and spec.turbulence.scale_lengths_m is not None:

@@ -15,6 +15,7 @@ import numpy as np
 
 from ptetc_fdm.aircraft.actuators import CHANNELS
 from ptetc_fdm.aircraft.params import coefficient_file, load_actuators, load_params
+from ptetc_fdm.errors import ConfigError
 from ptetc_fdm.scenario.inputs import sample_open_loop
 from ptetc_fdm.plants import OBS_NAMES, Plant
 from ptetc_fdm.plants.jsbsim import STANDARD_SUBSTEPS
@@ -206,7 +207,12 @@ def actuator_activity(applied: np.ndarray, actuators, dt: float) -> dict:
 
 def crosscheck(scenario: Scenario, out: Path, environment: str | None = None,
                plot: bool = True, **jsbsim_options) -> dict:
-    """Run both plants on the scenario's open-loop inputs; write CSVs, JSON and plots."""
+    """Run both plants on the scenario's open-loop inputs; write CSVs, JSON and plots.
+    ConfigError before anything is written for a wind series file (JSBSim flies its own
+    models, the analytic plant the wind JSBSim applied)."""
+    if scenario.wind is not None and scenario.wind.series is not None:
+        raise ConfigError(scenario.source, "wind.series", "the cross-check flies JSBSim's own wind models "
+                          "and gives the analytic plant the wind JSBSim applied: leave it null")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     env = environment or scenario.environment

@@ -17,7 +17,6 @@ from typing import NamedTuple
 import numpy as np
 
 from ptetc_fdm.aircraft.model import body_to_ned, matTvec
-from ptetc_fdm.errors import ConfigError
 from ptetc_fdm.expressions import TimeFunction
 from ptetc_fdm.world import turbulence as T
 from ptetc_fdm.world.randomness import stream
@@ -126,24 +125,13 @@ class WindSpec(NamedTuple):
         return WindSeries(t, wind, rates)
 
 
-def read_series(path: str | Path, n_uav: int, field: str = "wind.series") -> WindSeries:
+def read_series(path: str | Path, n_uav: int, dt: float | None = None,
+                duration: float | None = None) -> WindSeries:
     """A wind series file (CSV, or Parquet by its suffix) with SERIES_COLUMNS, rows time-major
-    for UAVs 1..n_uav; ConfigError naming the file and what is wrong."""
-    import pandas as pd
+    for UAVs 1..n_uav; with ``dt`` its rows must be the steps k dt from 0, with ``duration``
+    too they must cover the run (:mod:`ptetc_fdm.world.series_file`: every refusal a
+    ConfigError naming the file, the line and the reason)."""
+    from ptetc_fdm.world.series_file import read_table
 
-    path = Path(path)
-    try:
-        df = pd.read_parquet(path) if path.suffix == ".parquet" else pd.read_csv(path)
-    except (OSError, ValueError, ImportError) as err:
-        raise ConfigError(path, "", f"cannot read the wind series: {err}") from None
-    missing = [c for c in SERIES_COLUMNS if c not in df.columns]
-    if missing:
-        raise ConfigError(path, field, f"missing columns {missing}")
-    data = df[list(SERIES_COLUMNS)].to_numpy(dtype=float)
-    if data.shape[0] == 0 or data.shape[0] % n_uav or not np.isfinite(data).all():
-        raise ConfigError(path, field, f"need finite rows, {n_uav} per time (one per UAV)")
-    data = data.reshape(-1, n_uav, len(SERIES_COLUMNS))
-    if not (data[:, :, 1] == np.arange(1, n_uav + 1)).all():
-        raise ConfigError(path, field, f"rows must run over UAVs 1..{n_uav} at each time")
+    data = read_table(Path(path), SERIES_COLUMNS, n_uav, dt, duration)
     return WindSeries(data[:, 0, 0].copy(), data[:, :, 2:5].copy(), data[:, :, 5:8].copy())
-

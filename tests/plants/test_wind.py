@@ -119,3 +119,12 @@ def test_analytic_plant_flies_a_recorded_series_and_refuses_another_step():
     np.testing.assert_array_equal(rec[11:, 0, 3:6], series.rates[-1:, 0].repeat(2, axis=0))   # held
     with pytest.raises(Exception, match="plant's step"):
         AnalyticPlant(load_params(), 1, 2 * DT).set_wind(spec, 10)
+
+
+def test_jsbsim_plant_refuses_a_series_rather_than_ignore_it():
+    """Before: set_wind kept JSBSim's own models and dropped the series without a word."""
+    from ptetc_fdm.errors import ConfigError
+
+    series = W.WindSeries(np.arange(3) * DT, np.ones((3, 1, 3)), np.zeros((3, 1, 3)))
+    with pytest.raises(ConfigError, match="wind.series: JSBSim flies its own wind models, not a series"):
+        JSBSimPlant(load_params(), 1, DT).set_wind(W.WindSpec((parse(0.0),) * 3, (), None, series))

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from ptetc_fdm.errors import ConfigError
+from ptetc_fdm.scenario import schema
 from ptetc_fdm.scenario.schema import load
 
 PAPER = load("scenarios/paper.yaml")
@@ -56,3 +57,49 @@ def test_run_refuses_scale_lengths_on_jsbsim_before_flying(tmp_path):
     with pytest.raises(ConfigError) as info:
         runner.build(sc, plant="jsbsim")
     assert any(e.field == "wind.turbulence.scale_lengths_m" for e in info.value.errors)
+
+
+def _series_file(tmp_path, scen, steps=None):
+    """A still-air series on the scenario's grid (steps rows per UAV; default: the run's)."""
+    from ptetc_fdm.world import wind as W
+
+    k = scen.n_steps + 1 if steps is None else steps
+    t = np.arange(k) * scen.dt_s
+    s = W.WindSeries(t, np.zeros((k, scen.n_uav, 3)), np.zeros((k, scen.n_uav, 3)))
+    path = tmp_path / "w.csv"
+    np.savetxt(path, s.table(), delimiter=",", header=",".join(W.SERIES_COLUMNS), comments="", fmt="%.17g")
+    return path
+
+
+def test_a_series_is_refused_on_jsbsim_and_by_the_crosscheck_never_ignored(tmp_path):
+    """Before: JSBSimPlant.set_wind skipped the series (the run flew still air, exit 0)."""
+    from ptetc_fdm.sim import runner
+    from ptetc_fdm.studies.crosscheck import crosscheck
+
+    short = PAPER.with_changes({"duration_s": 0.01})
+    sc = short.with_changes({"wind.series": str(_series_file(tmp_path, short))})
+    runner.build(sc, plant="analytic")
+    with pytest.raises(ConfigError) as info:
+        runner.build(sc, plant="jsbsim")
+    assert [e.field for e in info.value.errors] == ["wind.series"]
+    assert "JSBSim flies its own wind models" in info.value.reason
+    cross = schema.load("scenarios/crosscheck.yaml").with_changes({"duration_s": 0.01})
+    cross = cross.with_changes({"wind.series": str(_series_file(tmp_path, cross))})
+    with pytest.raises(ConfigError, match="wind.series: the cross-check flies JSBSim's own wind models"):
+        crosscheck(cross, tmp_path / "x")
+    assert not (tmp_path / "x").exists()
+
+
+def test_validate_checks_the_series_against_the_runs_grid(tmp_path):
+    """Before: a series on another grid passed build (validate OK) and was refused by the plant
+    once the run flew; one that ended early was flown with its last row held."""
+    from ptetc_fdm.sim import runner
+
+    short = PAPER.with_changes({"duration_s": 0.01})
+    sc = short.with_changes({"wind.series": str(_series_file(tmp_path, short, steps=5))})
+    with pytest.raises(ConfigError, match=r"w.csv: line \d+: ends at t = 0.004 s: the series must cover"):
+        runner.build(sc, plant="analytic")
+    coarse = short.with_changes({"dt_s": 0.002})
+    sc = short.with_changes({"wind.series": str(_series_file(tmp_path, coarse))})
+    with pytest.raises(ConfigError, match="w.csv: line 5: t_s = 0.002, expected 0.001"):
+        runner.build(sc, plant="analytic")

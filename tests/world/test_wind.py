@@ -51,7 +51,7 @@ def test_series_file_round_trip(tmp_path):
     back = W.read_series(path, 2)
     for a, b in zip(back, s):
         np.testing.assert_array_equal(a, b)
-    with pytest.raises(ConfigError, match="rows must run over UAVs"):
+    with pytest.raises(ConfigError, match=r"line 3: uav = 2, expected 1 \(rows time-major over UAVs 1..1"):
         W.read_series(path, 1)
     path.write_text("t_s,uav\n0,1\n")
     with pytest.raises(ConfigError, match="missing columns"):
