@@ -13,7 +13,7 @@ import numpy as np
 from ptetc_fdm.control.law_types import Graph
 from ptetc_fdm.errors import ConfigError, raise_all
 from ptetc_fdm.plants import OBS_NAMES
-from ptetc_fdm.scenario.sensors import sensor_model
+from ptetc_fdm.scenario.sensors import GROUPS as SENSOR_GROUPS, sensor_model
 from ptetc_fdm.scenario.topology import Topology, TopologyError
 from ptetc_fdm.world.network import STATUS_NAMES, ActuatorNetwork, BroadcastNetwork
 
@@ -97,6 +97,23 @@ def log_columns(scenario) -> tuple:
             + (SENT_COLUMNS if net is not None and net.actuators is not None else ()))
 
 
+def _longer_than_run(scenario, n_steps: int) -> list:
+    """ConfigErrors of the sensor groups whose delay or sample period is not shorter than the
+    run's n_steps steps: the law would see nothing measured after t = 0."""
+    out = []
+    for name, _, _ in SENSOR_GROUPS:
+        ch = getattr(scenario.sensors, name)
+        if ch is None:
+            continue
+        if ch.delay_steps >= n_steps:
+            out.append(ConfigError(scenario.source, f"sensors.{name}.delay_steps", f"{ch.delay_steps} steps, not "
+                                   f"shorter than the run ({n_steps} steps): nothing measured would arrive"))
+        if ch.rate_hz is not None and round(1.0 / (ch.rate_hz * scenario.dt_s)) >= n_steps:
+            out.append(ConfigError(scenario.source, f"sensors.{name}.rate_hz", f"{ch.rate_hz:g} Hz samples once in "
+                                   f"the run (duration_s = {scenario.duration_s:g}): no sample after t = 0"))
+    return out
+
+
 def build_effects(scenario, n_steps: int, topology, law: str) -> Effects:
     """The run's Effects; raises ConfigError(s) for what the run cannot do."""
     problems = []
@@ -107,6 +124,7 @@ def build_effects(scenario, n_steps: int, topology, law: str) -> Effects:
         except ValueError as err:
             field, reason = str(err).split(": ", 1)
             problems.append(ConfigError(src, "sensors." + field, reason))
+        problems += _longer_than_run(scenario, n_steps)
     net = scenario.network
     switches = []
     if net is not None:
@@ -132,6 +150,18 @@ def build_effects(scenario, n_steps: int, topology, law: str) -> Effects:
         if bc is not None and law == "baseline":
             problems.append(ConfigError(src, "network.broadcast", "the baseline does not receive its "
                                         "neighbours through the network (law: ptetc or your own law does)"))
+        for name, link in (("actuators", net.actuators), ("broadcast", bc)):
+            if link is not None and link.latency_s >= scenario.duration_s:
+                problems.append(ConfigError(src, f"network.{name}.latency_s", f"{link.latency_s:g} s is not "
+                                            f"shorter than the run (duration_s = {scenario.duration_s:g}): no "
+                                            "packet would arrive"))
+        if bc is not None and bc.rate_hz is not None and round(1.0 / (bc.rate_hz * scenario.dt_s)) >= n_steps:
+            problems.append(ConfigError(src, "network.broadcast.rate_hz", f"{bc.rate_hz:g} Hz sends once in the "
+                                        f"run (duration_s = {scenario.duration_s:g}): no packet after t = 0"))
+        for m, f in enumerate(net.failures):
+            if f.from_s >= scenario.duration_s:
+                problems.append(ConfigError(src, f"network.failures[{m}].from_s", f"{f.from_s:g} s is not inside "
+                                            f"the run (duration_s = {scenario.duration_s:g})"))
         if net.failures and bc is None:
             problems.append(ConfigError(src, "network.failures", "an edge failure loses broadcast packets: "
                                         "give network.broadcast too"))

@@ -108,6 +108,30 @@ def test_validation_refuses_what_a_run_cannot_do():
             "good_mean_s": 1.0, "bad_mean_s": 0.1}}})
 
 
+@pytest.mark.parametrize("change, field, reason", [
+    ({"sensors": {"attitude_deg": {"delay_steps": 200}}}, "sensors.attitude_deg.delay_steps",
+     "200 steps, not shorter than the run (200 steps)"),
+    ({"sensors": {"airspeed_mps": {"rate_hz": 5.0}}}, "sensors.airspeed_mps.rate_hz", "5 Hz samples once in the run"),
+    ({"network": {"actuators": {"latency_s": 0.2}}}, "network.actuators.latency_s",
+     "0.2 s is not shorter than the run (duration_s = 0.2): no packet would arrive"),
+    ({"network": {"broadcast": {"latency_s": 1.0}}}, "network.broadcast.latency_s", "no packet would arrive"),
+    ({"network": {"broadcast": {"rate_hz": 2.0}}}, "network.broadcast.rate_hz", "2 Hz sends once in the run"),
+    ({"network": {"broadcast": {}, "failures": [{"edge": [1, 2], "from_s": 0.3, "to_s": 0.4}]}},
+     "network.failures[0].from_s", "0.3 s is not inside the run"),
+])
+def test_delays_and_periods_longer_than_the_run_are_refused(change, field, reason):
+    """Before: each was accepted and flown (exit 0) with the law seeing nothing measured, no
+    command delivered or no neighbour packet after t = 0, or a failure that never happens."""
+    with pytest.raises(ConfigError) as info:
+        runner.build(BASE.with_changes(**change))
+    assert [(e.field, reason in e.reason) for e in info.value.errors] == [(field, True)], str(info.value)
+    shorter = {"delay_steps": 199, "rate_hz": 5.1, "latency_s": 0.19}   # (the last step still counts)
+    for key, value in shorter.items():
+        if key in field and "broadcast" not in field:
+            section, group = field.split(".")[:2]
+            runner.build(BASE.with_changes({f"{section}.{group}.{key}": value}))
+
+
 def test_a_failed_edge_freezes_what_the_receiver_knows():
     """Broadcast at 100 Hz with edge 1-2 down from 0.05 s: UAV 1's view of UAV 2 stops
     changing, and the run differs from the unfailed one only after the failure."""
