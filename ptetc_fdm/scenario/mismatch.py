@@ -15,6 +15,12 @@ from ptetc_fdm.aircraft.params import AERO_COEFFICIENTS, AircraftParams, scaled
 
 
 def _factor(value):
+    """A number; a quoted one ('1.1') too, as everywhere in a scenario; a boolean is none."""
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            pass
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ValueError(f"expected a number, got {value!r}")
     return value

@@ -6,6 +6,7 @@ import pytest
 
 from ptetc_fdm.aircraft.params import coefficient_file, load_params
 from ptetc_fdm.cli import main
+from ptetc_fdm.errors import ConfigError
 from ptetc_fdm.scenario import schema
 from ptetc_fdm.sim import runner
 
@@ -56,3 +57,13 @@ def test_bad_mismatch_is_one_line(tmp_path, capsys, value, reason):
     assert main(["validate", str(path)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith(f"ptetc: error: {path}: mismatch") and reason in err[0]
+
+
+def test_a_quoted_factor_is_a_number_as_everywhere_in_a_scenario():
+    """Before: mismatch refused '1.1' (expected a number) where every Real field takes it."""
+    base = schema.load("scenarios/paper.yaml")
+    quoted = base.with_changes({"mismatch": {"mass": "1.1", "coefficients": {"CD0": "1.2"}}})
+    assert quoted.mismatch == base.with_changes({"mismatch": {"mass": 1.1, "coefficients": {"CD0": 1.2}}}).mismatch
+    for bad in ("heavy", "nan", "0"):
+        with pytest.raises(ConfigError):
+            base.with_changes({"mismatch.mass": bad})
