@@ -52,6 +52,9 @@ _UNITS = {
     "Clp": "s/rad", "Clr": "s/rad", "Cmq": "s/rad", "Cnp": "s/rad", "Cnr": "s/rad",
 }
 _RATE_KEYS = ("Clp", "Clr", "Cmq", "Cnp", "Cnr")
+#: The keys of the file's top level (the actuators section: aircraft.actuators) and of an entry.
+_TOP_KEYS = ("name", "source", "description", "rate_convention", *_SECTIONS, "actuators")
+_ENTRY_KEYS = ("value", "unit", "source")
 
 
 class AircraftParams(NamedTuple):
@@ -171,7 +174,10 @@ def load_table(path: Path) -> dict:
     conv = raw.get("rate_convention", "per_rad_s")
     if conv not in RATE_CONVENTIONS:
         raise ConfigError(path, "rate_convention", f"must be one of {RATE_CONVENTIONS}, got {conv!r}")
-    problems = []
+    problems = [ConfigError(path, str(key), f"unknown key; one of {', '.join(_TOP_KEYS)}")
+                for key in raw if key not in _TOP_KEYS]
+    if "name" in raw and not isinstance(raw["name"], str):
+        problems.append(ConfigError(path, "name", f"must be a string, got {raw['name']!r}"))
     values = {}
     for section, keys in _SECTIONS.items():
         block = raw.get(section)
@@ -186,6 +192,8 @@ def load_table(path: Path) -> dict:
             if not isinstance(entry, dict) or "value" not in entry:
                 problems.append(ConfigError(path, field, "missing (expected {value, unit, source})"))
                 continue
+            problems += [ConfigError(path, f"{field}.{k}", "unknown key (value, unit, source)")
+                         for k in entry if k not in _ENTRY_KEYS]
             value = entry["value"]
             bad = bad_numbers(value)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or bad:

@@ -39,6 +39,18 @@ def test_bad_table(tmp_path, old, new, field):
 
 
 @pytest.mark.parametrize("old,new,field,reason", [
+    ("rate_convention: per_rad_s", "rate_convention: per_rad_s\ncolour: red", "colour", "unknown key; one of name"),
+    ("m: {value: 20.64,", "m: {value: 20.64, scale: 2,", "mass.m.scale", "unknown key (value, unit, source)"),
+    ("name: ptetc_uav", "name: [ptetc_uav]", "name", "must be a string"),
+])
+def test_unknown_keys_refused_as_in_a_scenario(tmp_path, old, new, field, reason):
+    """Before: a top-level key or an entry key that is not the table's was ignored."""
+    with pytest.raises(ConfigError) as info:
+        load_table(corrupt(tmp_path, old, new))
+    assert [(e.field, reason in e.reason) for e in info.value.errors] == [(field, True)]
+
+
+@pytest.mark.parametrize("old,new,field,reason", [
     ("m: {value: 20.64,", "m: {value: -20.64,", "mass.m.value", "must be > 0"),
     ("m: {value: 20.64,", "m: {value: 0,", "mass.m.value", "must be > 0"),
     ("S: {value: 1.37,", "S: {value: 0.0,", "geometry.S.value", "must be > 0"),
