@@ -145,6 +145,22 @@ def read_csv(path: Path, required=(), text=(), blank_ok: bool = False) -> pd.Dat
         raise (err or ConfigError(path, "", f"cannot be read as numbers ({exc})")) from None
 
 
+def check_parquet_types(path: Path, table: pd.DataFrame, text=()) -> None:
+    """Every column of a Parquet table of the types its writer gives: numbers (not
+    booleans), or text for the ``text`` columns; ConfigError naming the first that is not."""
+    for name in table.columns:
+        col = table[name]
+        if name in text:
+            ok = pd.api.types.infer_dtype(col, skipna=True) in ("string", "empty")
+            want = "text"
+        else:
+            ok = pd.api.types.is_numeric_dtype(col) and not pd.api.types.is_bool_dtype(col)
+            want = "numbers"
+        if not ok:
+            raise ConfigError(path, f"column {name}", f"not {want} (type {col.dtype}, "
+                                                      f"{pd.api.types.infer_dtype(col, skipna=True)})")
+
+
 def _line_of(rows: np.ndarray) -> int:
     return int(rows[0]) + 2
 

@@ -128,9 +128,10 @@ def _read_table(path: Path, required=(), **csv_options) -> pd.DataFrame:
     require_pyarrow(path)
     try:
         table = pd.read_parquet(path)
-    except (OSError, ValueError) as exc:
-        raise ConfigError(path, "", f"not a readable Parquet file ({exc})") from None
-    files.check_columns(path, list(table.columns), required=required)
+    except Exception as exc:            # noqa: BLE001 - a damaged file raises what pyarrow raises
+        raise ConfigError(path, "", f"not a readable Parquet file ({type(exc).__name__}: {exc})") from None
+    files.check_columns(path, [str(c) for c in table.columns], required=required)
+    files.check_parquet_types(path, table, csv_options.get("text", ()))
     return table
 
 
@@ -141,8 +142,8 @@ def _columns(path: Path) -> list[str]:
     import pyarrow.parquet as pq
     try:
         return list(pq.read_schema(path).names)
-    except (OSError, ValueError) as exc:
-        raise ConfigError(path, "", f"not a readable Parquet file ({exc})") from None
+    except Exception as exc:            # noqa: BLE001 - as _read_table
+        raise ConfigError(path, "", f"not a readable Parquet file ({type(exc).__name__}: {exc})") from None
 
 
 def check_columns(run: Path, log_columns, event_columns) -> None:

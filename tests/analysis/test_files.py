@@ -420,3 +420,19 @@ def test_analyze_write_never_follows_a_symlink(base_run, tmp_path, capsys):
     err = capsys.readouterr().err.splitlines()
     assert len(err) == 1 and err[0].startswith("ptetc: error: ") and "summary.json" in err[0]
     assert victim.read_text() == "precious\n"
+
+
+def test_parquet_columns_of_the_wrong_type_are_named():
+    """Before: a log.parquet with a column of strings reached numpy (an internal error, exit 1)."""
+    import pandas as pd
+
+    from ptetc_fdm.errors import ConfigError
+
+    good = pd.DataFrame({"t_s": [0.0, 0.1], "uav": [1, 1], "channel": ["thrust", "surfaces"]})
+    files.check_parquet_types(Path("events.parquet"), good, text=("channel",))
+    for bad, column, what in ((good.assign(t_s=["0", "0.1"]), "t_s", "not numbers"),
+                              (good.assign(uav=[True, False]), "uav", "not numbers"),
+                              (good.assign(channel=[1, 2]), "channel", "not text")):
+        with pytest.raises(ConfigError) as info:
+            files.check_parquet_types(Path("events.parquet"), bad, text=("channel",))
+        assert info.value.field == f"column {column}" and info.value.reason.startswith(what)
