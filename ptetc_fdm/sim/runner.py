@@ -39,6 +39,7 @@ from ptetc_fdm.sim.rundir import RunDirectory
 from ptetc_fdm.sim.signals import StopSignals
 from ptetc_fdm.sim.userlaw import LawRunner
 from ptetc_fdm.world.wind import SERIES_COLUMNS, SERIES_DESCRIPTIONS
+from ptetc_fdm.yamlfile import MAX_MAGNITUDE
 
 REF_COLUMNS = ("V_d_mps", "V_d_dot_mps2", "phi_d_rad", "theta_d_rad", "psi_d_rad")
 BAND_COLUMNS = ("V_lo_mps", "V_hi_mps", "phi_lo_rad", "phi_hi_rad",
@@ -389,7 +390,17 @@ def check_wind(scenario: Scenario, plant: str) -> None:
     if plant == "jsbsim" and scenario.wind is not None and scenario.wind.series is not None:
         raise ConfigError(scenario.source, "wind.series", "JSBSim flies its own wind models, not a series "
                           "file (the analytic plant's): leave it null on --plant jsbsim")
+    from ptetc_fdm.plants.jsbsim import MATCHED_SUBSTEPS, STANDARD_SUBSTEPS
+
     spec = scenario.wind_spec()
+    # every step (JSBSim: every frame) of the run, where the plant samples it
+    frames = max(MATCHED_SUBSTEPS, STANDARD_SUBSTEPS) if plant == "jsbsim" else 1
+    bad = None if spec is None else spec.first_bad(scenario.dt_s, scenario.n_steps, frames, MAX_MAGNITUDE)
+    if bad is not None:
+        c, t, w = bad
+        raise ConfigError(scenario.source, f"wind.steady_ned_mps[{c}]",
+                          f"the wind towards {'NED'[c]} is {w:g} m/s at t = {t:.9g} s: not a finite number of "
+                          f"magnitude at most {MAX_MAGNITUDE:g} over the run")
     if plant == "jsbsim" and spec is not None and spec.turbulence is not None \
             and spec.turbulence.scale_lengths_m is not None:
         raise ConfigError(scenario.source, "wind.turbulence.scale_lengths_m",

@@ -101,6 +101,23 @@ class WindSpec(NamedTuple):
             out = out + g.sample(t)
         return out
 
+    def first_bad(self, dt: float, n_steps: int, frames: int = 1, limit: float = 1e12,
+                  block: int = 100_000) -> tuple[int, float, float] | None:
+        """(component 0..2, t, value) of the first time on the grid k dt / frames, k = 0 ..
+        n_steps frames, where the steady wind plus gusts is not finite or beyond ``limit``
+        (m/s): a pole or a NaN later in the run, where a plant would sample it; None if none.
+        Sampled ``block`` points at a time."""
+        n = n_steps * frames + 1
+        for k0 in range(0, n, block):
+            t = np.arange(k0, min(n, k0 + block)) * (dt / frames)
+            with np.errstate(all="ignore"):
+                w = self.deterministic(t)
+            bad = np.argwhere(~(np.abs(w) <= limit))
+            if bad.size:
+                k, c = (int(x) for x in bad[0])
+                return c, float(t[k]), float(w[k, c])
+        return None
+
     def generate(self, t: np.ndarray, x0: np.ndarray, b_m: float) -> WindSeries:
         """The analytic plant's wind on the grid t (K,) for UAVs starting at x0 (N, 12):
         steady + gusts, plus Dryden turbulence per UAV (stream(seed, "turbulence", i)),

@@ -103,3 +103,18 @@ def test_validate_checks_the_series_against_the_runs_grid(tmp_path):
     sc = short.with_changes({"wind.series": str(_series_file(tmp_path, coarse))})
     with pytest.raises(ConfigError, match="w.csv: line 5: t_s = 0.002, expected 0.001"):
         runner.build(sc, plant="analytic")
+
+
+@pytest.mark.parametrize("expr, t", [("1/(t-0.03)", "0.03"), ("sqrt(0.02-t)", "0.02025"), ("log(0.02-t)", "0.02"),
+                                     ("1/t", "0"), ("tan(10*pi*t)", "0.05")])
+def test_a_wind_expression_is_checked_over_the_whole_run(expr, t):
+    """Before: finite at t = 0 was enough for validate (exit 0); the run then stopped on a
+    non-finite state (or an inf wind at t = 0 reached the initial state)."""
+    from ptetc_fdm.sim import runner
+
+    sc = PAPER.with_changes({"duration_s": 0.05, "wind.steady_ned_mps": [expr, 0.0, 0.0]})
+    with pytest.raises(ConfigError) as info:
+        runner.build(sc, plant="jsbsim")
+    assert info.value.field == "wind.steady_ned_mps[0]" and f"at t = {t} s" in info.value.reason
+    if expr != "1/t":                       # the same expression over a run that ends before it fails
+        runner.build(sc.with_changes({"duration_s": 0.01}), plant="analytic")

@@ -56,3 +56,13 @@ def test_series_file_round_trip(tmp_path):
     path.write_text("t_s,uav\n0,1\n")
     with pytest.raises(ConfigError, match="missing columns"):
         W.read_series(path, 1)
+
+
+def test_first_bad_finds_a_pole_or_a_nan_later_in_the_run():
+    still = W.WindSpec((parse(0.0), parse("1/(t-0.03)"), parse(0.0)), (), None)
+    assert still.first_bad(0.001, 50)[:2] == (1, pytest.approx(0.03))
+    nan = W.WindSpec((parse("sqrt(0.02-t)"), parse(0.0), parse(0.0)), (), None)
+    assert nan.first_bad(0.001, 50, frames=4)[:2] == (0, pytest.approx(0.02025))   # (the first frame past)
+    assert nan.first_bad(0.001, 20) is None and _spec().first_bad(0.001, 4000, block=7) is None
+    big = W.WindSpec((parse("exp(100*t)"), parse(0.0), parse(0.0)), (), None)
+    assert big.first_bad(0.01, 100, limit=1e12)[1] == pytest.approx(0.28)
