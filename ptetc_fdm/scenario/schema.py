@@ -424,7 +424,8 @@ class Scenario(_Strict):
         "atmosphere, WGS84 gravity, rotating Earth")
     dt_s: Real = Field(gt=0.0, description="fixed step of plant and controller, s", examples=[0.001])
     duration_s: Real = Field(gt=0.0, description="length of the run, s", examples=[40.0])
-    seed: Count = Field(default=0, description="random seed")
+    seed: Count = Field(default=0, ge=0, description="random seed (every random stream: sensors, links, "
+                        "turbulence; docs/realism.md)")
     log_every: Count = Field(default=1, ge=1, description="log every k-th step in log.csv (events.csv keeps "
                              "every event); at most the number of steps")
     uavs: tuple[InitialState, ...] = Field(min_length=1, description="the UAVs, numbered 1, 2, ... in order")

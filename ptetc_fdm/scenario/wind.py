@@ -64,7 +64,7 @@ class Turbulence(_Strict):
     scale_lengths_m: tuple[Real, Real, Real] | None = Field(
         default=None, description="Dryden scale lengths L_u, L_v, L_w, m (analytic generator only; JSBSim "
         "takes them from the altitude); null: MIL-F-8785C's at the UAV's initial altitude")
-    seed: Count | None = Field(default=None, description="seed of the turbulence streams; null: the "
+    seed: Count | None = Field(default=None, ge=0, description="seed of the turbulence streams; null: the "
                                "scenario's seed")
 
     @property

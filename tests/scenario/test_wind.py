@@ -118,3 +118,12 @@ def test_a_wind_expression_is_checked_over_the_whole_run(expr, t):
     assert info.value.field == "wind.steady_ned_mps[0]" and f"at t = {t} s" in info.value.reason
     if expr != "1/t":                       # the same expression over a run that ends before it fails
         runner.build(sc.with_changes({"duration_s": 0.01}), plant="analytic")
+
+
+def test_negative_seeds_are_refused_where_they_are_read():
+    """Before: wind.turbulence.seed -1 passed validate and the run died in numpy's SeedSequence
+    (internal error, exit 1)."""
+    for change in ({"wind.turbulence": {"seed": -1}}, {"seed": -1}):
+        with pytest.raises(ConfigError, match="greater than or equal to 0"):
+            PAPER.with_changes(change)
+    assert PAPER.with_changes({"wind.turbulence": {"seed": 0}}).wind.turbulence.seed == 0
