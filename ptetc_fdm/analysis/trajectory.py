@@ -164,11 +164,13 @@ def plot_trajectory_3d(runs, path: Path | None, wind_ne=None):
 
 
 def mean_wind(run: Path):
-    """(north, east) mean wind in m/s of a run's wind.csv, or None without one."""
+    """(north, east) mean wind in m/s of a run's wind.csv, or None without one or when the
+    mean is not finite (a stopped run's last rows; no arrow is drawn then)."""
     path = Path(run) / "wind.csv"
     if not path.is_file():
         return None
     from ptetc_fdm.analysis.files import read_csv
 
     table = read_csv(path, required=("wind_n_mps", "wind_e_mps"))
-    return float(table["wind_n_mps"].mean()), float(table["wind_e_mps"].mean())
+    mean = float(table["wind_n_mps"].mean()), float(table["wind_e_mps"].mean())
+    return mean if np.isfinite(mean).all() else None
