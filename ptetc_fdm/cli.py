@@ -189,6 +189,7 @@ def _plot(args) -> int:
         out = dirs[0] / "figures"
     else:
         out = dirs[0].parent / ("overlay-" + "-vs-".join(d.name for d in dirs))
+    out = _out(out)                     # never through a symlink, as every command that writes
     labels = args.labels.split(",") if args.labels else None
     if labels is not None and len(labels) != len(dirs):
         raise ConfigError("--labels", "", f"{len(labels)} labels for {len(dirs)} runs")

@@ -322,3 +322,19 @@ def test_every_command_that_writes_refuses_an_unusable_out_as_run_does(tmp_path,
               "under a file": f"{f} is not a directory"}[kind]
     assert err == [f"ptetc: error: {out}: {reason}"]
     assert f.read_text() == "x" and list(real.iterdir()) == []
+
+
+def test_plot_refuses_a_symlinked_out_as_every_writer_does(tmp_path, capsys):
+    """Before: plot --out LINK (a symlink to a directory) wrote the figures through it, exit 0."""
+    from ptetc_fdm import api
+    from ptetc_fdm.scenario import schema
+
+    scen = schema.load("scenarios/paper.yaml").with_changes({"duration_s": 0.01, "plant": "analytic"})
+    api.run(api.build(scen), tmp_path / "run", progress=False)
+    (tmp_path / "real").mkdir()
+    (tmp_path / "link").symlink_to(tmp_path / "real")
+    capsys.readouterr()
+    assert main(["plot", str(tmp_path / "run"), "--out", str(tmp_path / "link")]) == 2
+    assert capsys.readouterr().err.strip() == f"ptetc: error: {tmp_path / 'link'}: is a symlink (give the " \
+                                              "directory it points to)"
+    assert list((tmp_path / "real").iterdir()) == []
