@@ -338,3 +338,18 @@ def test_plot_refuses_a_symlinked_out_as_every_writer_does(tmp_path, capsys):
     assert capsys.readouterr().err.strip() == f"ptetc: error: {tmp_path / 'link'}: is a symlink (give the " \
                                               "directory it points to)"
     assert list((tmp_path / "real").iterdir()) == []
+
+
+def test_a_sweep_with_failed_members_says_so_on_stderr_even_quiet(tmp_path, monkeypatch, capsys):
+    """Before: exit 1 with nothing on stderr under --quiet (the reasons only in members.csv).
+    The engine is replaced by its counts: this is the command's report of them."""
+    from ptetc_fdm.studies.sweep import engine
+
+    counts = {"members": 4, "cached": 0, "computed": 4, "completed": 3, "stopped": 0, "failed": 1, "not_run": 0,
+              "damaged": 0, "interrupted": 0}
+    monkeypatch.setattr(engine, "run", lambda *a, **k: counts)
+    path = tmp_path / "sw.yaml"
+    path.write_text(yaml.safe_dump({"name": "t", "base": "paper", "set": {"duration_s": 0.05},
+                                    "plants": ["analytic"], "members": {"count": 4}}))
+    assert main(["sweep", str(path), "--out", str(tmp_path / "o"), "--no-report", "--quiet"]) == 1
+    assert capsys.readouterr() == ("", "ptetc: 1 of 4 members failed (members.csv: status, reason)\n")

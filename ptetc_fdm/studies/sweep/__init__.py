@@ -67,7 +67,11 @@ def cli_sweep(args) -> int:
         print(f"ptetc: interrupted by {_signame(c['interrupted'])}; every finished member is kept "
               f"(run the sweep again to go on)", file=sys.stderr)
         return 128 + c["interrupted"]
-    return 1 if c["failed"] else 0
+    if c["failed"]:             # (their reasons are in members.csv; --quiet keeps this line)
+        print(f"ptetc: {c['failed']} of {c['members']} members failed (members.csv: status, reason)",
+              file=sys.stderr)
+        return 1
+    return 0
 
 
 def _changes(args) -> dict:

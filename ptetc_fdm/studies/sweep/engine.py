@@ -173,6 +173,7 @@ def run(sweep: S.Sweep, out: str | Path, workers: int | None = None, scheduler: 
             members = S.members(sweep)
             if not scheduler:
                 budget.check_members(sweep, members, workers or cluster_.cores())
+            S.check_builds(sweep, members)
             mkeys = [keys.member_key(m.scenario, m.plant, m.trigger, m.controller, {"log_every": every})
                      for m in members]
         except KeyboardInterrupt:

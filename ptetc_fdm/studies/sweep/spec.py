@@ -393,3 +393,36 @@ def members(sweep: Sweep) -> list[Member]:
             out.append(Member(len(out), p, j, point["plant"], point["trigger"], point["controller"],
                               scen, {**point, **d}))
     return out
+
+
+#: At most this many points have their first member built by check_builds.
+MAX_BUILT_POINTS = 200
+
+
+def check_builds(sweep: Sweep, members: list[Member]) -> None:
+    """runner.build (every check of ``ptetc validate``) of the base scenario (with ``set:``)
+    for each build option (plant, trigger, law) of the members; where it fails, of the first
+    member of each point of that option (up to MAX_BUILT_POINTS). When none of them builds,
+    no member could fly (a wind pole in ``set:``, a sensor delay longer than the run): the
+    sweep is refused before anything is written, naming the sweep file and the base's
+    problem. A member that fails alone (an axis value) stays a failed record."""
+    from ptetc_fdm.sim import runner
+
+    def problem(scen, plant, trigger, law):
+        try:
+            runner.build(scen, plant=plant, trigger=trigger, law=law)
+        except ConfigError as err:
+            return err
+        return None
+
+    options: dict = {}
+    for m in members:
+        options.setdefault((m.plant, m.trigger, m.controller), {}).setdefault(m.point, m)
+    for (plant, trigger, law), firsts in options.items():
+        err = problem(sweep.base, plant, trigger, law)
+        if err is None:
+            continue
+        tried = list(firsts.values())[:MAX_BUILT_POINTS]
+        if all(problem(m.scenario, plant, trigger, law) is not None for m in tried):
+            where = f"set ({plant}, {trigger}, {law}): " + (f"{err.field}: " if err.field else "")
+            raise ConfigError(sweep.source, "", f"no member can be flown: {where}{err.reason}")

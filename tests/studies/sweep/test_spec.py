@@ -114,3 +114,16 @@ def test_a_base_that_is_a_sweep_file_says_so(tmp_path):
         spec.load(outer)
     assert str(err.value) == (f"{outer}: base: sweep.yaml is a sweep file, not a scenario (base: names the "
                               "scenario file the sweep changes)")
+
+
+def test_a_sweep_no_member_of_which_can_fly_is_refused_before_it_flies(tmp_path):
+    """Before: a wind pole in set: passed the sweep's checks; every member failed at build
+    (exit 1, nothing on stderr with --quiet). A member that fails alone stays a failed record."""
+    pole = {"duration_s": 0.05, "wind": {"steady_ned_mps": ["1/(t-0.03)", 0, 0]}}
+    sw = spec.load(write(tmp_path, set=pole, plants=["analytic"], triggers=["relative"], members={"count": 2}))
+    with pytest.raises(ConfigError, match=r"no member can be flown: set \(analytic, relative, ptetc\): "
+                                          r"wind.steady_ned_mps\[0\]: the wind towards N is inf m/s at t = 0.03 s"):
+        spec.check_builds(sw, spec.members(sw))
+    alone = spec.load(write(tmp_path, set={"duration_s": 0.05}, plants=["analytic"],
+                            axes=[{"path": "uavs.1.bands.speed_mps.lower", "values": [0.0, 19.6]}]))
+    spec.check_builds(alone, spec.members(alone))
