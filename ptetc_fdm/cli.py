@@ -236,8 +236,8 @@ def _export(args) -> int:
 
 def _choices(option: str, value: str | None, allowed: tuple, what: str) -> tuple:
     """A comma-separated option's values (all allowed ones when not given), each checked."""
-    chosen = tuple(value.split(",")) if value else allowed
-    bad = [c for c in chosen if c not in allowed]
+    chosen = tuple(value.split(",")) if value is not None else allowed
+    bad = [c or "''" for c in chosen if c not in allowed]       # ('' and 'a,,b' too: nothing is chosen)
     if bad:
         raise ConfigError(option, "", f"unknown {what}(s) {', '.join(bad)}; expected {', '.join(allowed)}")
     return chosen

@@ -353,3 +353,21 @@ def test_a_sweep_with_failed_members_says_so_on_stderr_even_quiet(tmp_path, monk
                                     "plants": ["analytic"], "members": {"count": 4}}))
     assert main(["sweep", str(path), "--out", str(tmp_path / "o"), "--no-report", "--quiet"]) == 1
     assert capsys.readouterr() == ("", "ptetc: 1 of 4 members failed (members.csv: status, reason)\n")
+
+
+@pytest.mark.parametrize("argv, line", [
+    (["compare", "scenarios/paper.yaml", "--plants", ""], "ptetc: error: --plants: unknown plant(s) ''; expected "
+                                                           "analytic, jsbsim"),
+    (["ladder", "scenarios/paper.yaml", "--runs", "relative,"], "ptetc: error: --runs: unknown run(s) ''; expected "),
+    (["sweep", "scenarios/sweeps/thresholds.yaml", "--plants", ""], "ptetc: error: --plants: unknown plant(s) ''"),
+    (["sweep", "report", "runs/none", "--out", "x"], "ptetc: error: --out: sweep report writes into the sweep "
+                                                      "directory DIR itself"),
+])
+def test_empty_choices_and_an_ignored_out_are_refused(tmp_path, argv, line, capsys):
+    """Before: --plants '' meant every plant (the sweep flew, exit 0) and sweep report --out
+    was ignored (the report went into DIR, exit 0)."""
+    if "--out" not in argv:
+        argv = argv + ["--out", str(tmp_path / "o")]
+    assert main(argv) == 2
+    assert capsys.readouterr().err.startswith(line)
+    assert not (tmp_path / "o").exists()

@@ -24,6 +24,9 @@ def cli_sweep(args) -> int:
     from ptetc_fdm.errors import ConfigError
 
     if args.target[0] == "report" and len(args.target) == 2:
+        if args.out:                    # (it would be ignored: the report goes into DIR)
+            raise ConfigError("--out", "", "sweep report writes into the sweep directory DIR itself; "
+                              "--out is for flying a sweep")
         return _report(Path(args.target[1]))
     if len(args.target) != 1:
         raise ConfigError("ptetc sweep", "", "expected SWEEP.yaml, or: report DIR")
@@ -83,7 +86,7 @@ def _changes(args) -> dict:
     changes = {}
     if getattr(args, "set", None):
         changes["set"] = parse_settings(args.set)
-    if getattr(args, "plants", None):
+    if getattr(args, "plants", None) is not None:
         changes["plants"] = list(_choices("--plants", args.plants, PLANTS, "plant"))
     if getattr(args, "law", None):
         changes["controllers"] = list(args.law)
