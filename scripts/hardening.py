@@ -50,6 +50,7 @@ class Plan(NamedTuple):
     drive: Callable[[subprocess.Popen], None] | None = None
     env: dict | None = None
     cwd: str = ""
+    silent: bool = False        # the commands must print nothing at all (--quiet)
 
 
 class Outcome(NamedTuple):
@@ -736,10 +737,10 @@ def run_case(case: Case) -> Outcome:
             if last and plan.drive is not None:
                 plan.drive(proc)
             try:
-                _, err = proc.communicate(timeout=TIMEOUT_S)
+                out, err = proc.communicate(timeout=TIMEOUT_S)
             except subprocess.TimeoutExpired:
                 proc.kill()
-                _, err = proc.communicate()
+                out, err = proc.communicate()
                 problem = problem or f"timed out after {TIMEOUT_S} s"
             exits.append(proc.returncode)
             lines = [l for l in err.splitlines() if l.strip()]
@@ -749,6 +750,10 @@ def run_case(case: Case) -> Outcome:
                 problem = problem or f"`{argv[0] if argv else ''}` exit {proc.returncode}, expected {expect}"
             if "Traceback" in err:
                 problem = problem or "a traceback"
+            elif "internal error" in err:
+                problem = problem or "an internal error"
+            elif plan.silent and (out.strip() or err.strip()):
+                problem = problem or f"printed with --quiet: {(out.strip() or err.strip()).splitlines()[0][:80]}"
             elif proc.returncode != 0 and proc.returncode != -9:
                 if not lines:
                     problem = problem or "no message"
@@ -780,7 +785,17 @@ def write_table(path: Path, outcomes: list[Outcome]) -> None:
         "unusable `--out` or `--scheduler`: it must refuse before anything is written (no `records/`, no "
         "`sweep.json`, nothing beside the case's inputs); `sweep report` is given damaged sweep directories. "
         "The output cases give every command that writes (compare, ladder, breaking, crosscheck, aircraft; "
-        "sweep above; run in the faults) a symlinked `--out`, a file, a path under a file.",
+        "sweep above; run in the faults) a symlinked `--out`, a file, a path under a file. "
+        "The realism cases (scripts/hardening_realism.py) change one field of the sensors, network, "
+        "mismatch, actuators, wind or turbulence sections (validate and run must both refuse it, or both "
+        "accept it where the case says so: a quoted number is a number), give the scenario a damaged wind "
+        "series file (a FIFO, /dev/zero, text, NaN, a time column off the run's grid, on JSBSim), damage a "
+        "copy of the aircraft's coefficient file (validate, run and `ptetc aircraft` all refuse it), give "
+        "`ptetc aircraft` speeds and steps without a meaningful card, damage a Parquet run (analyze, plot "
+        "and export refuse it), give sweeps bad files and options, give `export`, `plot`, `notebook`, "
+        "`sweep report` and `run` a symlinked, dangling or under-a-file `--out` (nothing written, no "
+        "target overwritten), and run every study command with `--quiet`, which must print nothing. No "
+        "case may end in an internal error.",
         "",
         "| category | cases | as required |",
         "|---|---|---|",
@@ -801,7 +816,11 @@ def main(argv=None) -> int:
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--only", help="run only the categories containing this text")
     args = ap.parse_args(argv)
-    cases = scenario_cases() + cli_cases() + analyze_cases() + fault_cases() + sweep_cases() + output_cases()
+    sys.modules.setdefault("hardening", sys.modules[__name__])     # (its helpers, for the module below)
+    from hardening_realism import realism_cases
+
+    cases = (scenario_cases() + cli_cases() + analyze_cases() + fault_cases() + sweep_cases() + output_cases()
+             + realism_cases())
     if args.only:
         cases = [c for c in cases if args.only in c.category]
     base_run()
