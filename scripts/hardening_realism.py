@@ -12,11 +12,8 @@ import threading
 from pathlib import Path
 from typing import Callable
 
-import yaml
-
 import hardening as H
 from hardening import PAPER, ROOT, Case, Plan, only, refused_scenario, short, write_yaml
-
 
 
 def mutate(doc: dict, path: str, value) -> dict:
