@@ -814,7 +814,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--out", default=str(ROOT / "docs/hardening.md"))
     ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--only", help="run only the categories containing this text")
+    ap.add_argument("--only", help="run only the categories containing this text (several: separated by '|')")
     args = ap.parse_args(argv)
     sys.modules.setdefault("hardening", sys.modules[__name__])     # (its helpers, for the module below)
     from hardening_realism import realism_cases
@@ -822,7 +822,7 @@ def main(argv=None) -> int:
     cases = (scenario_cases() + cli_cases() + analyze_cases() + fault_cases() + sweep_cases() + output_cases()
              + realism_cases())
     if args.only:
-        cases = [c for c in cases if args.only in c.category]
+        cases = [c for c in cases if any(part in c.category for part in args.only.split("|"))]
     base_run()
     with ThreadPoolExecutor(args.jobs) as pool:
         outcomes = list(pool.map(run_case, cases))
