@@ -95,7 +95,7 @@ def sensors_cases() -> list[Case]:
         cases.append(Case("realism: sensors", f"seed: {v!r} (the noise streams' seed)",
                           refused_scenario(mutate(doc, "seed", v))))
     for path, v in ((f"{att}.rate_hz", "200"), (f"{att}.sigma", "0.05"), (f"{att}.rate_hz", 1000.0),
-                    (f"{att}.rate_hz", 300.0), (f"{att}.delay_steps", 50)):
+                    (f"{att}.rate_hz", 300.0), (f"{att}.delay_steps", 49)):
         cases.append(Case("realism: sensors", f"{path}: {v!r} (accepted)", accepted(mutate(doc, path, v))))
     return cases
 
