@@ -3,7 +3,7 @@
 # make chromium: Debian's chromium (apt-get, as root) when missing: the HTML reports' browser tests
 # make results: every run the docs quote (runs/results/), then the generated regions of
 #               README.md and docs/*.md rewritten from them and docs/figures copied
-# make hardening: ~290 bad inputs and faults thrown at the ptetc command; docs/hardening.md
+# make hardening: ~600 bad inputs and faults thrown at the ptetc command; docs/hardening.md
 # make lock:    re-resolve the dependencies and rewrite constraints.txt (the pinned versions)
 # Every install is pinned by constraints.txt (pip install -c).
 PYTHON ?= python3
