@@ -202,6 +202,7 @@ def _plot(args) -> int:
         out = dirs[0] / "figures"
     else:
         out = dirs[0].parent / ("overlay-" + "-vs-".join(d.name for d in dirs))
+    out = _out(out)                     # never through a symlink, as every command that writes
     labels = args.labels.split(",") if args.labels else None
     if labels is not None and len(labels) != len(dirs):
         raise ConfigError("--labels", "", f"{len(labels)} labels for {len(dirs)} runs")
@@ -248,8 +249,8 @@ def _export(args) -> int:
 
 def _choices(option: str, value: str | None, allowed: tuple, what: str) -> tuple:
     """A comma-separated option's values (all allowed ones when not given), each checked."""
-    chosen = tuple(value.split(",")) if value else allowed
-    bad = [c for c in chosen if c not in allowed]
+    chosen = tuple(value.split(",")) if value is not None else allowed
+    bad = [c or "''" for c in chosen if c not in allowed]       # ('' and 'a,,b' too: nothing is chosen)
     if bad:
         raise ConfigError(option, "", f"unknown {what}(s) {', '.join(bad)}; expected {', '.join(allowed)}")
     return chosen
@@ -263,7 +264,7 @@ def _study_options(p, suffix: str) -> None:
     p.add_argument("--plants", help="comma-separated subset of analytic,jsbsim (default both)")
     p.add_argument("--report-only", action="store_true",
                    help="do not run: write the report from the run directories already in --out")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    _quiet_option(p)
     _law_option(p)
     _aircraft_dir_option(p)
     _add_set(p)
@@ -440,6 +441,11 @@ def _aircraft_dir_option(p, aircraft: bool = True) -> None:
                        help="fly the scenario on this aircraft (as --set aircraft=NAME; e.g. aerosonde)")
 
 
+def _quiet_option(p) -> None:
+    p.add_argument("--quiet", action="store_true", help="print nothing but errors (no progress bar, "
+                                                         "report, summary or compile notice)")
+
+
 def _add_set(p) -> None:
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="change a scenario field: a dotted path (triggers.thrust_N.a_rel, "
@@ -473,6 +479,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-plots", action="store_true", help="skip the overlay figures")
     p.add_argument("--attribute", action="store_true",
                    help="go from the matched to the standard environment one effect at a time")
+    _quiet_option(p)
     _aircraft_dir_option(p)
     _add_set(p)
     p.set_defaults(func=_crosscheck)
@@ -486,8 +493,7 @@ def build_parser() -> argparse.ArgumentParser:
     _law_option(p)
     p.add_argument("--force", action="store_true",
                    help="replace the run directory at --out (never a directory that is not one)")
-    p.add_argument("--quiet", action="store_true", help="print nothing but errors (no progress bar, "
-                                                         "summary or compile notice)")
+    _quiet_option(p)
     p.add_argument("--max-log-size", metavar="SIZE",
                    help="refuse a run whose log.csv would be larger (bytes, or with k, M, G, T; "
                         "default $PTETC_MAX_LOG_BYTES, else 2G)")
@@ -523,6 +529,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--force", action="store_true", help="replace an existing --out file (never a symlink)")
     p.add_argument("--origin", metavar="LAT,LON[,H]",
                    help="geodetic position of the NED origin, deg, deg, m (default 0,0,0: JSBSim's start point)")
+    _quiet_option(p)
     p.set_defaults(func=_export)
 
     p = sub.add_parser("compare", help="{analytic, jsbsim} x {periodic, fixed, relative} and the "
@@ -555,7 +562,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--threshold", type=float, help="the bound of the *-after-tc claims (default: the "
                    "settling band)")
     p.add_argument("--out", help="output folder (default runs/<name>-breaking)")
-    p.add_argument("--quiet", action="store_true", help="no line per run")
+    _quiet_option(p)
     p.add_argument("--members", type=int, default=0, metavar="M",
                    help="fly each probe as M members (seeds from the scenario's seed) and bisect where "
                         "P(claim holds) crosses 50 %% (default 0: one run per probe)")
@@ -578,7 +585,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plants", help="comma-separated subset of analytic,jsbsim (replaces plants:)")
     p.add_argument("--law", action="append", metavar="LAW",
                    help="a law to fly, as controller.law (docs/controllers.md); repeatable (replaces controllers:)")
-    p.add_argument("--quiet", action="store_true", help="no progress bar, no dashboard line")
+    _quiet_option(p)
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="change a field of every member (added to the sweep file's set:); repeatable")
     p.add_argument("--aircraft", metavar="NAME",
@@ -605,6 +612,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="only this rate convention (default both)")
     p.add_argument("--dt", type=float, default=0.001, help="plant step for the integrator margins, s (default 0.001)")
     p.add_argument("--out", help="output folder for card.md, card.json, poles.png (default runs/aircraft-<name>)")
+    _quiet_option(p)
     _aircraft_dir_option(p, aircraft=False)
     p.set_defaults(func=_aircraft)
 
@@ -630,9 +638,32 @@ def _parse(argv: list[str] | None) -> argparse.Namespace:
     return args
 
 
+@contextlib.contextmanager
+def _quiet():
+    """--quiet: nothing on stdout while in the block, from this process or its children
+    (file descriptor 1 on the null device; sys.stdout too, for a caller's capture), and no
+    compile notice; errors and warnings stay on stderr."""
+    from ptetc_fdm.jit import no_compile_notice
+
+    sys.stdout.flush()
+    saved = None
+    with open(os.devnull, "w") as null, contextlib.redirect_stdout(null), no_compile_notice():
+        try:
+            saved = os.dup(1)
+            os.dup2(null.fileno(), 1)
+        except OSError:                     # no descriptor 1 (a daemon): sys.stdout alone
+            saved = None
+        try:
+            yield
+        finally:
+            if saved is not None:
+                os.dup2(saved, 1)
+                os.close(saved)
+
+
 def main(argv: list[str] | None = None) -> int:
     from ptetc_fdm.aircraft.params import searching
-    from ptetc_fdm.jit import announce_compilation, no_compile_notice
+    from ptetc_fdm.jit import announce_compilation
 
     try:
         args = _parse(argv)
@@ -640,7 +671,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"ptetc: error: {exc}", file=sys.stderr)
         return 2
     announce_compilation()
-    quiet = no_compile_notice() if args.command == "run" and args.quiet else contextlib.nullcontext()
+    quiet = _quiet() if getattr(args, "quiet", False) else contextlib.nullcontext()
     try:
         with searching(getattr(args, "aircraft_dir", [])), quiet:
             return args.func(args)

@@ -85,7 +85,52 @@ def test_aircraft_card_command(tmp_path, capsys):
     assert "| 40 | short period | -2.987 ± 8.048j |" in text
     assert sorted(p.name for p in out.iterdir()) == ["card.json", "card.md", "poles.png"]
     assert main(["aircraft", "--speed", "-3", "--out", str(out)]) == 2
-    assert capsys.readouterr().err.strip() == "ptetc: error: --speed: must be a finite speed > 0 m/s, got -3"
+    assert capsys.readouterr().err.strip().startswith("ptetc: error: --speed: must be a flight speed from 1 to "
+                                                      "300 m/s")
+    assert main(["aircraft", "--speed", "40", "--rate-convention", "per_rad_s", "--out", str(tmp_path / "q"),
+                 "--quiet"]) == 0
+    assert capsys.readouterr() == ("", "")
+
+
+@pytest.mark.parametrize("command", ["run", "compare", "ladder", "breaking", "sweep", "crosscheck", "aircraft",
+                                     "export"])
+def test_every_study_command_takes_quiet(command):
+    """--quiet: main runs the command inside cli._quiet (nothing but errors)."""
+    from ptetc_fdm.cli import build_parser
+
+    argv = {"breaking": ["breaking", "s.yaml", "--param", "p", "--range", "0", "1", "--claim", "bands"],
+            "aircraft": ["aircraft"], "export": ["export", "run", "--format", "csv"]}.get(command, [command, "s.yaml"])
+    args = build_parser().parse_args(argv + ["--quiet"])
+    assert args.quiet is True
+
+
+def test_quiet_silences_this_process_and_its_children(capfd):
+    """The fd-level redirect: a child writing to its stdout (a worker, a forked writer) prints
+    nothing; stderr stays; stdout is back afterwards."""
+    import subprocess
+    import sys
+
+    from ptetc_fdm.cli import _quiet
+
+    with _quiet():
+        print("from python")
+        subprocess.run([sys.executable, "-c", "print('from a child')"], check=True)
+        print("an error", file=sys.stderr)
+    print("after")
+    out, err = capfd.readouterr()
+    assert out == "after\n" and err == "an error\n"
+
+
+def test_export_quiet_prints_nothing(tmp_path, capfd):
+    from ptetc_fdm import api
+    from ptetc_fdm.scenario import schema
+
+    scen = schema.load("scenarios/paper.yaml").with_changes({"duration_s": 0.01, "plant": "analytic"})
+    api.run(api.build(scen), tmp_path / "run", progress=False)
+    capfd.readouterr()
+    assert main(["export", str(tmp_path / "run"), "--format", "csv", "--out", str(tmp_path / "t.csv"),
+                 "--quiet"]) == 0
+    assert capfd.readouterr() == ("", "") and (tmp_path / "t.csv").stat().st_size > 0
 
 
 # Each passes load() and fails in build(): validate must find it, and run refuse it the same way.
@@ -360,6 +405,55 @@ def test_a_reference_outside_the_aircraft_envelope_is_one_line(tmp_path, capsys,
     (line,) = errors(capsys)
     assert line.startswith("ptetc: error: scenarios/aerosonde.yaml: reference.speed_mps: commands 40 m/s at t = 0 s, "
                            "outside the level-flight envelope of aerosonde (13.83 .. 32.6 m/s): no trim there"), line
+
+
+def test_plot_refuses_a_symlinked_out_as_every_writer_does(tmp_path, capsys):
+    """Before: plot --out LINK (a symlink to a directory) wrote the figures through it, exit 0."""
+    from ptetc_fdm import api
+    from ptetc_fdm.scenario import schema
+
+    scen = schema.load("scenarios/paper.yaml").with_changes({"duration_s": 0.01, "plant": "analytic"})
+    api.run(api.build(scen), tmp_path / "run", progress=False)
+    (tmp_path / "real").mkdir()
+    (tmp_path / "link").symlink_to(tmp_path / "real")
+    capsys.readouterr()
+    assert main(["plot", str(tmp_path / "run"), "--out", str(tmp_path / "link")]) == 2
+    assert capsys.readouterr().err.strip() == f"ptetc: error: {tmp_path / 'link'}: is a symlink (give the " \
+                                              "directory it points to)"
+    assert list((tmp_path / "real").iterdir()) == []
+
+
+def test_a_sweep_with_failed_members_says_so_on_stderr_even_quiet(tmp_path, monkeypatch, capsys):
+    """Before: exit 1 with nothing on stderr under --quiet (the reasons only in members.csv).
+    The engine is replaced by its counts: this is the command's report of them."""
+    from ptetc_fdm.studies.sweep import engine
+
+    counts = {"members": 4, "cached": 0, "computed": 4, "completed": 3, "stopped": 0, "failed": 1, "not_run": 0,
+              "damaged": 0, "interrupted": 0}
+    monkeypatch.setattr(engine, "run", lambda *a, **k: counts)
+    path = tmp_path / "sw.yaml"
+    path.write_text(yaml.safe_dump({"name": "t", "base": "paper", "set": {"duration_s": 0.05},
+                                    "plants": ["analytic"], "members": {"count": 4}}))
+    assert main(["sweep", str(path), "--out", str(tmp_path / "o"), "--no-report", "--quiet"]) == 1
+    assert capsys.readouterr() == ("", "ptetc: 1 of 4 members failed (members.csv: status, reason)\n")
+
+
+@pytest.mark.parametrize("argv, line", [
+    (["compare", "scenarios/paper.yaml", "--plants", ""], "ptetc: error: --plants: unknown plant(s) ''; expected "
+                                                           "analytic, jsbsim"),
+    (["ladder", "scenarios/paper.yaml", "--runs", "relative,"], "ptetc: error: --runs: unknown run(s) ''; expected "),
+    (["sweep", "scenarios/sweeps/thresholds.yaml", "--plants", ""], "ptetc: error: --plants: unknown plant(s) ''"),
+    (["sweep", "report", "runs/none", "--out", "x"], "ptetc: error: --out: sweep report writes into the sweep "
+                                                      "directory DIR itself"),
+])
+def test_empty_choices_and_an_ignored_out_are_refused(tmp_path, argv, line, capsys):
+    """Before: --plants '' meant every plant (the sweep flew, exit 0) and sweep report --out
+    was ignored (the report went into DIR, exit 0)."""
+    if "--out" not in argv:
+        argv = argv + ["--out", str(tmp_path / "o")]
+    assert main(argv) == 2
+    assert capsys.readouterr().err.startswith(line)
+    assert not (tmp_path / "o").exists()
 
 
 AEROSONDE_TABLE = open("aircraft/aerosonde/coefficients.yaml").read()

@@ -424,7 +424,8 @@ class Scenario(_Strict):
         "atmosphere, WGS84 gravity, rotating Earth")
     dt_s: Real = Field(gt=0.0, description="fixed step of plant and controller, s", examples=[0.001])
     duration_s: Real = Field(gt=0.0, description="length of the run, s", examples=[40.0])
-    seed: Count = Field(default=0, description="random seed")
+    seed: Count = Field(default=0, ge=0, description="random seed (every random stream: sensors, links, "
+                        "turbulence; docs/realism.md)")
     log_every: Count = Field(default=1, ge=1, description="log every k-th step in log.csv (events.csv keeps "
                              "every event); at most the number of steps")
     uavs: tuple[InitialState, ...] = Field(min_length=1, description="the UAVs, numbered 1, 2, ... in order")
@@ -555,8 +556,10 @@ class Scenario(_Strict):
         return x0
 
     def wind_spec(self):
-        """The world's WindSpec of the wind section (None: still air)."""
-        return None if self.wind is None else self.wind.spec(self.source, self.n_uav, self.seed)
+        """The world's WindSpec of the wind section (None: still air); a series file must be
+        the steps of dt_s from 0 and cover the run."""
+        return None if self.wind is None else self.wind.spec(self.source, self.n_uav, self.seed,
+                                                             self.dt_s, self.duration_s)
 
     def with_changes(self, changes: dict | None = None, /, **fields) -> "Scenario":
         """A copy with some fields changed, validated again as a file would be.

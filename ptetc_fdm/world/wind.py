@@ -17,7 +17,6 @@ from typing import NamedTuple
 import numpy as np
 
 from ptetc_fdm.aircraft.model import body_to_ned, matTvec
-from ptetc_fdm.errors import ConfigError
 from ptetc_fdm.expressions import TimeFunction
 from ptetc_fdm.world import turbulence as T
 from ptetc_fdm.world.randomness import stream
@@ -102,6 +101,23 @@ class WindSpec(NamedTuple):
             out = out + g.sample(t)
         return out
 
+    def first_bad(self, dt: float, n_steps: int, frames: int = 1, limit: float = 1e12,
+                  block: int = 100_000) -> tuple[int, float, float] | None:
+        """(component 0..2, t, value) of the first time on the grid k dt / frames, k = 0 ..
+        n_steps frames, where the steady wind plus gusts is not finite or beyond ``limit``
+        (m/s): a pole or a NaN later in the run, where a plant would sample it; None if none.
+        Sampled ``block`` points at a time."""
+        n = n_steps * frames + 1
+        for k0 in range(0, n, block):
+            t = np.arange(k0, min(n, k0 + block)) * (dt / frames)
+            with np.errstate(all="ignore"):
+                w = self.deterministic(t)
+            bad = np.argwhere(~(np.abs(w) <= limit))
+            if bad.size:
+                k, c = (int(x) for x in bad[0])
+                return c, float(t[k]), float(w[k, c])
+        return None
+
     def generate(self, t: np.ndarray, x0: np.ndarray, b_m: float) -> WindSeries:
         """The analytic plant's wind on the grid t (K,) for UAVs starting at x0 (N, 12):
         steady + gusts, plus Dryden turbulence per UAV (stream(seed, "turbulence", i)),
@@ -126,24 +142,13 @@ class WindSpec(NamedTuple):
         return WindSeries(t, wind, rates)
 
 
-def read_series(path: str | Path, n_uav: int, field: str = "wind.series") -> WindSeries:
+def read_series(path: str | Path, n_uav: int, dt: float | None = None,
+                duration: float | None = None) -> WindSeries:
     """A wind series file (CSV, or Parquet by its suffix) with SERIES_COLUMNS, rows time-major
-    for UAVs 1..n_uav; ConfigError naming the file and what is wrong."""
-    import pandas as pd
+    for UAVs 1..n_uav; with ``dt`` its rows must be the steps k dt from 0, with ``duration``
+    too they must cover the run (:mod:`ptetc_fdm.world.series_file`: every refusal a
+    ConfigError naming the file, the line and the reason)."""
+    from ptetc_fdm.world.series_file import read_table
 
-    path = Path(path)
-    try:
-        df = pd.read_parquet(path) if path.suffix == ".parquet" else pd.read_csv(path)
-    except (OSError, ValueError, ImportError) as err:
-        raise ConfigError(path, "", f"cannot read the wind series: {err}") from None
-    missing = [c for c in SERIES_COLUMNS if c not in df.columns]
-    if missing:
-        raise ConfigError(path, field, f"missing columns {missing}")
-    data = df[list(SERIES_COLUMNS)].to_numpy(dtype=float)
-    if data.shape[0] == 0 or data.shape[0] % n_uav or not np.isfinite(data).all():
-        raise ConfigError(path, field, f"need finite rows, {n_uav} per time (one per UAV)")
-    data = data.reshape(-1, n_uav, len(SERIES_COLUMNS))
-    if not (data[:, :, 1] == np.arange(1, n_uav + 1)).all():
-        raise ConfigError(path, field, f"rows must run over UAVs 1..{n_uav} at each time")
+    data = read_table(Path(path), SERIES_COLUMNS, n_uav, dt, duration)
     return WindSeries(data[:, 0, 0].copy(), data[:, :, 2:5].copy(), data[:, :, 5:8].copy())
-

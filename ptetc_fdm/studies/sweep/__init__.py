@@ -24,6 +24,9 @@ def cli_sweep(args) -> int:
     from ptetc_fdm.errors import ConfigError
 
     if args.target[0] == "report" and len(args.target) == 2:
+        if args.out:                    # (it would be ignored: the report goes into DIR)
+            raise ConfigError("--out", "", "sweep report writes into the sweep directory DIR itself; "
+                              "--out is for flying a sweep")
         return _report(Path(args.target[1]))
     if len(args.target) != 1:
         raise ConfigError("ptetc sweep", "", "expected SWEEP.yaml, or: report DIR")
@@ -67,7 +70,11 @@ def cli_sweep(args) -> int:
         print(f"ptetc: interrupted by {_signame(c['interrupted'])}; every finished member is kept "
               f"(run the sweep again to go on)", file=sys.stderr)
         return 128 + c["interrupted"]
-    return 1 if c["failed"] else 0
+    if c["failed"]:             # (their reasons are in members.csv; --quiet keeps this line)
+        print(f"ptetc: {c['failed']} of {c['members']} members failed (members.csv: status, reason)",
+              file=sys.stderr)
+        return 1
+    return 0
 
 
 def _changes(args) -> dict:
@@ -81,7 +88,7 @@ def _changes(args) -> dict:
         changes["set"] = parse_settings(args.set)
     if getattr(args, "aircraft", None) is not None:
         changes["set"] = {"aircraft": args.aircraft, **changes.get("set", {})}
-    if getattr(args, "plants", None):
+    if getattr(args, "plants", None) is not None:
         changes["plants"] = list(_choices("--plants", args.plants, PLANTS, "plant"))
     if getattr(args, "law", None):
         changes["controllers"] = list(args.law)
