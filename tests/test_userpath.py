@@ -178,5 +178,7 @@ def test_sweep_command_line_options_and_what_it_says(tmp_path, capsys):
     table = "members.parquet, members.csv" if parquet else "members.csv"
     assert lines[2] == f"wrote {out}/{table}, engine.csv, sweep.json, records/"
     assert (out / "members.parquet").is_file() == parquet
-    assert main(argv + ["--quiet"]) == 0                 # all done before: no cluster, no dashboard
+    assert main(argv + ["--quiet"]) == 0                 # all done before; --quiet: nothing printed
+    assert capsys.readouterr().out == ""
+    assert main(argv) == 0                               # all done before: no cluster, no dashboard
     assert capsys.readouterr().out.startswith("4 members: 4 done before, 0 flown")

@@ -148,9 +148,11 @@ def read_csv(path: Path, required=(), text=(), blank_ok: bool = False) -> pd.Dat
         raise (err or ConfigError(path, "", f"cannot be read as numbers ({exc})")) from None
 
 
-def check_parquet_types(path: Path, table: pd.DataFrame, text=()) -> None:
-    """Every column of a Parquet table of the types its writer gives: numbers (not
-    booleans), or text for the ``text`` columns; ConfigError naming the first that is not."""
+def check_parquet_types(path: Path, table, text=()) -> None:
+    """Every column of a Parquet table (a pandas DataFrame) of the types its writer gives:
+    numbers (not booleans), or text for the ``text`` columns; ConfigError naming the first
+    that is not."""
+    import pandas as pd
     for name in table.columns:
         col = table[name]
         if name in text:

@@ -40,9 +40,10 @@ def test_drop_interval_holds_the_expected_count():
 
 
 def test_short_realistic_runs(tmp_path):
-    """50 steps of every run: within the limits, same seed same bytes, other seed other noise."""
+    """150 steps of every run (the 10 Hz sensors sample after t = 0): within the limits, same
+    seed same bytes, other seed other noise."""
     text = (Path("scenarios") / R.SCENARIO).read_text()
-    for old, new in (("duration_s: 40.0", "duration_s: 0.05"), ("{t_s: 30.0,", "{t_s: 0.03,"),
+    for old, new in (("duration_s: 40.0", "duration_s: 0.15"), ("{t_s: 30.0,", "{t_s: 0.03,"),
                      ("from_s: 20.0, to_s: 22.0", "from_s: 0.01, to_s: 0.02")):
         assert old in text
         text = text.replace(old, new)
@@ -56,7 +57,7 @@ def test_short_realistic_runs(tmp_path):
     assert data["same_seed_identical"] is True
     assert data["other_seed"]["values_differing"] > 0
     for r in data["runs"].values():
-        assert r["t_end_s"] == pytest.approx(0.049)
+        assert r["t_end_s"] == pytest.approx(0.149)
         assert all(a["rows_outside"] == 0 for a in r["applied"].values())
         assert r["commands"]["sent"] > 0
     table = R.format_table(data)
