@@ -101,6 +101,26 @@ def checked_entry(path, field, entry, unit, problems):
     return float(value)
 
 
+def checked_section(path, raw: dict, name: str, units: dict) -> tuple[dict, list] | None:
+    """Section ``name`` of a coefficient table as ``{key: float or None}`` (the ``{value, unit,
+    source}`` entries of ``units``, key -> unit) and its problems (unknown, missing or malformed
+    entries); None without the section (the stall and propulsion sections')."""
+    section = raw.get(name)
+    if section is None:
+        return None
+    if not isinstance(section, dict):
+        raise ConfigError(path, name, f"must be a mapping of {sorted(units)}")
+    problems = [ConfigError(path, f"{name}.{key}", f"unknown key; one of {sorted(units)}")
+                for key in sorted(set(section) - set(units) - {"source"}, key=str)]
+    got = {}
+    for key, unit in units.items():
+        if key not in section:
+            problems.append(ConfigError(path, f"{name}.{key}", "missing"))
+        else:
+            got[key] = checked_entry(path, f"{name}.{key}", section[key], unit, problems)
+    return got, problems
+
+
 def _channel(path, name, block, keys, problems) -> dict:
     field = f"{SECTION}.{name}"
     if not isinstance(block, dict):

@@ -36,7 +36,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ptetc_fdm.aircraft.actuators import checked_entry
+from ptetc_fdm.aircraft.actuators import checked_section
 from ptetc_fdm.errors import ConfigError, raise_all
 
 SECTION = "propulsion"
@@ -144,27 +144,17 @@ def level_flight_thrust(v: dict, speed: float) -> float:
 def propulsion_from_table(path: Path | str, raw: dict) -> Propulsion | None:
     """The ``propulsion`` section checked; None without one. Raises ConfigError naming the
     field; ConfigErrors for several."""
-    section = raw.get(SECTION)
-    if section is None:
+    checked = checked_section(path, raw, SECTION, _KEYS)
+    if checked is None:
         return None
-    if not isinstance(section, dict):
-        raise ConfigError(path, SECTION, f"must be a mapping of {sorted(_KEYS)}")
-    problems = []
-    for key in sorted(set(section) - set(_KEYS) - {"source"}, key=str):
-        problems.append(ConfigError(path, f"{SECTION}.{key}", f"unknown key; one of {sorted(_KEYS)}"))
-    got = {}
-    for key, unit in _KEYS.items():
-        if key not in section:
-            problems.append(ConfigError(path, f"{SECTION}.{key}", "missing"))
-            continue
-        value = checked_entry(path, f"{SECTION}.{key}", section[key], unit, problems)
+    got, problems = checked
+    for key, value in got.items():
         if value is None:
             continue
         if key in _POSITIVE and not value > 0.0:
             problems.append(ConfigError(path, f"{SECTION}.{key}.value", f"must be > 0, got {value:g}"))
         elif key == "i0" and value < 0.0:
             problems.append(ConfigError(path, f"{SECTION}.i0.value", f"must be >= 0, got {value:g}"))
-        got[key] = value
     raise_all(problems)
     return Propulsion(**got)
 

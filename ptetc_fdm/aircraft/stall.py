@@ -27,7 +27,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ptetc_fdm.aircraft.actuators import checked_entry
+from ptetc_fdm.aircraft.actuators import checked_section
 from ptetc_fdm.errors import ConfigError, raise_all
 
 SECTION = "stall"
@@ -46,20 +46,10 @@ class Stall(NamedTuple):
 def stall_from_table(path: Path | str, raw: dict) -> Stall | None:
     """The ``stall`` section checked (M > 0, 0 < alpha0 < pi/2, CD_p >= 0, 0 < e <= 1); None
     without one. Raises ConfigError naming the field; ConfigErrors for several."""
-    section = raw.get(SECTION)
-    if section is None:
+    checked = checked_section(path, raw, SECTION, _KEYS)
+    if checked is None:
         return None
-    if not isinstance(section, dict):
-        raise ConfigError(path, SECTION, f"must be a mapping of {sorted(_KEYS)}")
-    problems = []
-    for key in sorted(set(section) - set(_KEYS) - {"source"}, key=str):
-        problems.append(ConfigError(path, f"{SECTION}.{key}", f"unknown key; one of {sorted(_KEYS)}"))
-    got = {}
-    for key, unit in _KEYS.items():
-        if key not in section:
-            problems.append(ConfigError(path, f"{SECTION}.{key}", "missing"))
-            continue
-        got[key] = checked_entry(path, f"{SECTION}.{key}", section[key], unit, problems)
+    got, problems = checked
     ranges = {"M": (0.0, math.inf, "> 0"), "alpha0": (0.0, 0.5 * math.pi, "in (0, pi/2)"),
               "e": (0.0, 1.0 + 1e-12, "in (0, 1]")}
     for key, (lo, hi, text) in ranges.items():
