@@ -572,6 +572,14 @@ def _run_python(plant, controller, thrust_trigger, surface_trigger, grid, blocks
     return RunResult(n_steps, obs, monitor, recorder, None)
 
 
+def _as_observation(obs, shape) -> np.ndarray:
+    """A plant's observation as float64 of ``shape`` (N, 15); ValueError for another shape."""
+    obs = np.asarray(obs, dtype=np.float64)
+    if obs.shape != shape:
+        raise ValueError(f"the plant returned an observation of shape {obs.shape}, expected {shape}")
+    return obs
+
+
 def _trigger_array(thrust_trigger, surface_trigger) -> np.ndarray:
     """The two rules as the compiled cores take them: (kind, a_rel, a_abs) twice."""
     return np.array([thrust_trigger.kind, thrust_trigger.a_rel, thrust_trigger.a_abs,
@@ -607,10 +615,8 @@ def _run_compiled(plant, controller, thrust_trigger, surface_trigger, grid, bloc
     recs = (mon._f, mon._i, rec.t, rec._f, rec._b)
     shape, f64 = (n, len(OBS_NAMES)), np.dtype(np.float64)
     for k, b, r, (d_v, d_w), state_bands, bands in _steps(n_steps, blocks, mon, rec):
-        if obs.dtype is not f64 or obs.shape != shape:
-            obs = np.asarray(obs, dtype=np.float64)
-            if obs.shape != shape:
-                raise ValueError(f"the plant returned an observation of shape {obs.shape}, expected {shape}")
+        if obs.dtype is not f64 or obs.shape != shape:         # (rare: the check inline, the cast not)
+            obs = _as_observation(obs, shape)
         if effects is None:
             code, i, j = step_core(k, b, r, obs, obs, held_t, held_d, *head, bands, *recs)   # (exact sensors)
             act_t, act_d = held_t, held_d
@@ -666,10 +672,8 @@ def _run_split(plant, law, thrust_trigger, surface_trigger, grid, blocks,
         sig_rec = rec.extra["law"] if "law" in rec.extra else np.zeros(rec.t.shape + (n, 0))
     shape, f64 = (n, len(OBS_NAMES)), np.dtype(np.float64)
     for k, b, r, (d_v, d_w), state_bands, bands in _steps(n_steps, blocks, mon, rec):
-        if obs.dtype is not f64 or obs.shape != shape:
-            obs = np.asarray(obs, dtype=np.float64)
-            if obs.shape != shape:
-                raise ValueError(f"the plant returned an observation of shape {obs.shape}, expected {shape}")
+        if obs.dtype is not f64 or obs.shape != shape:         # (rare: the check inline, the cast not)
+            obs = _as_observation(obs, shape)
         meas = obs if effects is None else effects.measure(k, r, obs)
         try:
             if compiled is not None:
