@@ -9,6 +9,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
 from ptetc_fdm.plants import OBS_NAMES  # noqa: E402
@@ -197,6 +198,18 @@ def band_handle(color="0.45"):
                  label=f"min-max over {ENVELOPE_PX} px (line: mean)")
 
 
+def fixed_layout(fig, left=0.8, right=0.25, bottom=0.55, top=0.75, wgap=0.85, hgap=0.65):
+    """Place fig's grid of axes by margins and gaps in inches: tight_layout would draw the
+    whole figure once more to measure it, half of a figure's cost (issue 21)."""
+    w, h = fig.get_size_inches()
+    grid = fig.axes[0].get_subplotspec().get_gridspec()
+    rows, cols = grid.get_geometry()
+    axes_w = (w - left - right - (cols - 1) * wgap) / cols
+    axes_h = (h - bottom - top - (rows - 1) * hgap) / rows
+    fig.subplots_adjust(left=left / w, right=1 - right / w, bottom=bottom / h, top=1 - top / h,
+                        wspace=wgap / axes_w, hspace=hgap / axes_h)
+
+
 def _save(fig, path):
     """Write and close fig; returns path (with path None: keeps fig open and returns it)."""
     if path is None:
@@ -274,7 +287,7 @@ def plot_states_with_bands(runs, path: Path, zoom_s: float | None = 1.0):
     if zoom:
         axes[0, 1].set_title(f"first {zoom:g} s")
     fig.suptitle("States (band: min-max of each bin, line: its mean), references and constraint bands")
-    fig.tight_layout()
+    fixed_layout(fig)
     return _save(fig, path)
 
 
@@ -327,7 +340,7 @@ def plot_tracking_errors(runs, path: Path, bands: dict, tc: float, zoom_s: float
     if zoom:
         axes[0, 1].set_title(f"first {zoom:g} s")
     fig.suptitle("Tracking errors (band: min-max of each bin, line: its mean)")
-    fig.tight_layout()
+    fixed_layout(fig)
     return _save(fig, path)
 
 
@@ -345,6 +358,10 @@ def plot_inter_event_times(runs_events, path: Path):
                     ax.plot(*_thin(t[1:], np.diff(t) * 1e3), ls="none", marker=_MARKERS[r % 4], ms=2,
                             color=color, label=_tag(uav, run_label, len(runs_events)))
         ax.set_yscale("log")
+        # plain numbers (1, 10, 100) and no minor labels: the log axis's mathtext labels cost
+        # half of this figure's drawing time
+        ax.yaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+        ax.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax.set_ylabel(f"{ch} inter-event time [ms]")
         ax.set_xlabel("t [s]")
         ax.grid(alpha=0.3, which="both")
@@ -353,7 +370,7 @@ def plot_inter_event_times(runs_events, path: Path):
     axes[-1].xaxis.set_tick_params(labelbottom=True)
     axes[0].xaxis.set_tick_params(labelbottom=True)
     fig.suptitle("Inter-event intervals")
-    fig.tight_layout()
+    fixed_layout(fig, top=0.55)
     return _save(fig, path)
 
 
@@ -381,7 +398,7 @@ def plot_event_counts(counts: dict, path: Path, title: str = "Event counts"):
     ax.legend(fontsize=8)
     ax.grid(axis="y", alpha=0.3)
     ax.set_title(title)
-    fig.tight_layout()
+    fixed_layout(fig, bottom=0.8, top=0.75)
     return _save(fig, path)
 
 
@@ -417,13 +434,11 @@ def plot_run_figures(runs, runs_events, outdir: Path | None, bands: dict, tc: fl
 
 
 def _titled(fig, path, title: str):
-    """fig with ``title`` as a second line of its title (or its axes' title), then :func:`_save`."""
+    """fig with ``title`` after its title (or, with none, as its title above the axes'
+    titles), then :func:`_save`."""
     if title:
         sup = fig.get_suptitle()
-        if sup:
-            fig.suptitle(f"{sup}: {title}")
-        else:
-            fig.axes[0].set_title(f"{fig.axes[0].get_title()}: {title}".lstrip(": "))
+        fig.suptitle(f"{sup}: {title}" if sup else title)
     return _save(fig, path)
 
 

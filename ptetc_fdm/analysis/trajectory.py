@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ptetc_fdm.analysis.plots import _save, _tag, _uav_colors, plt
+from ptetc_fdm.analysis.plots import _save, _tag, _uav_colors, fixed_layout, plt
 
 #: Time ticks along each track: about this many over the run, at round times.
 TICKS = 8
@@ -83,6 +83,7 @@ def plot_ground_track(runs, path: Path | None, wind_ne=None):
     time ticks and the wind arrow (``wind_ne``: mean north, east wind in m/s, or None)."""
     data = _tracks(runs)
     fig, (ax, rel) = plt.subplots(1, 2, figsize=(13, 6.5))
+    fixed_layout(fig, top=0.8)
     t_end = max(float(per[u][0][-1]) for _, per in data for u in per)
     ticks = _tick_times(t_end)
     for r, (label, per) in enumerate(data):
@@ -112,12 +113,11 @@ def plot_ground_track(runs, path: Path | None, wind_ne=None):
     if len(ticks) > 1:
         ax.plot([], [], ".", color="0.3", ls="none", label=f"every {ticks[1] - ticks[0]:g} s")
     ax.legend(loc="best", fontsize=8)
-    fig.canvas.draw()           # (the limits after the equal aspect)
+    ax.apply_aspect()           # (the limits after the equal aspect)
     if wind_ne is not None:
         _wind_arrow(ax, wind_ne, ax.get_xlim(), ax.get_ylim())
     ax.set_title("Ground track (NED origin; north up)")
     rel.set_title("About the team's mean position (the formation)")
-    fig.tight_layout()
     return _save(fig, path)
 
 
@@ -159,7 +159,7 @@ def plot_trajectory_3d(runs, path: Path | None, wind_ne=None):
     ax.set_zlabel("altitude -z [m]")
     ax.legend(loc="upper right", fontsize=8)
     ax.set_title("Trajectories in space (NED origin; shadows on the lowest altitude)")
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.02, right=0.96, bottom=0.04, top=0.9)
     return _save(fig, path)
 
 
