@@ -91,6 +91,6 @@ def test_after_a_first_run_the_other_commands_compile_nothing(tmp_path):
         assert len([n for n in first if f".{kernel}-" in n and n.endswith(".nbc")]) == 2, (kernel, first)
     for args in (("validate", "scenarios/paper.yaml"),
                  ("run", "scenarios/paper.yaml", "--plant", "jsbsim", *short, "--out", tmp_path / "j"),
-                 ("crosscheck", "scenarios/crosscheck.yaml", *short, "--out", tmp_path / "x")):
+                 ("crosscheck", "scenarios/crosscheck.yaml", *short, "--no-plots", "--out", tmp_path / "x")):
         assert ptetc(*args) == [], args
         assert _cache_files(cache) == first, args
