@@ -62,19 +62,29 @@ def stall_from_table(path: Path | str, raw: dict) -> Stall | None:
     return Stall(**got)
 
 
+def _sigma(a: float, st: Stall) -> float:
+    e1 = math.exp(-st.M * (a - st.alpha0))
+    e2 = math.exp(st.M * (a + st.alpha0))
+    return (1.0 + e1 + e2) / ((1.0 + e1) * (1.0 + e2))
+
+
+def _lift(a: float, CL0: float, CLalpha: float, st: Stall) -> float:
+    s = _sigma(a, st)
+    return (1.0 - s) * (CL0 + CLalpha * a) + s * math.copysign(2.0, a) * math.sin(a) ** 2 * math.cos(a)
+
+
+# Element by element with math (the C library), not numpy's vectorised exp, sin and cos:
+# those differ in the last bit between CPUs (AVX-512 or not), and the committed tables
+# must be the same bytes wherever they are generated.
 def blending(alpha, st: Stall):
     """sigma(alpha) of eq. (4.10): 0 in the linear range, 1 beyond stall (+-alpha0)."""
-    a = np.asarray(alpha, dtype=float)
-    e1 = np.exp(-st.M * (a - st.alpha0))
-    e2 = np.exp(st.M * (a + st.alpha0))
-    return (1.0 + e1 + e2) / ((1.0 + e1) * (1.0 + e2))
+    return np.vectorize(lambda a: _sigma(a, st), otypes=[float])(np.asarray(alpha, dtype=float))
 
 
 def blended_lift(alpha, CL0: float, CLalpha: float, st: Stall):
     """CL(alpha) of eq. (4.9): the linear lift blended into a flat plate's."""
-    a = np.asarray(alpha, dtype=float)
-    s = blending(a, st)
-    return (1.0 - s) * (CL0 + CLalpha * a) + s * 2.0 * np.sign(a) * np.sin(a) ** 2 * np.cos(a)
+    return np.vectorize(lambda a: _lift(a, CL0, CLalpha, st), otypes=[float])(
+        np.asarray(alpha, dtype=float))
 
 
 def polar_drag(alpha, CL0: float, CLalpha: float, S: float, b: float, st: Stall):
