@@ -288,11 +288,12 @@ def results_from_dirs(out: Path, plants=PLANTS, kinds=KINDS, law: str = "ptetc")
 
 def load_summaries(results: list[dict]) -> list[dict]:
     """Each result with its run's summary (summary.json, else recomputed from the CSVs,
-    else None with the reason in its message); none for a run not run."""
+    else None with the reason in its message); none for a run not run or refused before it
+    wrote anything (its message says why)."""
     for r in results:
         d = Path(r["dir"])
         r["summary"] = None
-        if r["status"] == "not run":
+        if r["status"] == "not run" or (r["status"] == "failed" and not d.exists()):
             continue
         try:
             r["summary"] = read_summary(d)

@@ -171,18 +171,25 @@ def _card(out: str) -> dict:
 
 
 def run_everything(scenarios: Path, out: Path, jobs: int = 2) -> None:
-    """Every task, ``jobs`` at a time in spawned processes; then the compare reports."""
+    """Every task, ``jobs`` at a time in spawned processes; then the compare reports (from
+    the tasks' results: a run refused before it wrote anything keeps its reason)."""
+    from ptetc_fdm.scenario import schema
+
     todo = tasks(scenarios, out)
     t0 = time.perf_counter()
+    done = {}
     with ProcessPoolExecutor(max_workers=jobs, mp_context=get_context("spawn")) as pool:
         futures = [pool.submit(fn, *args) for fn, args in todo]
         for i, fut in enumerate(futures, 1):
             res = fut.result()
+            done[res["dir"]] = res
             note = f" ({res['message']})" if res["message"] else ""
             print(f"[{i}/{len(todo)}, {time.perf_counter() - t0:.0f} s] {res['dir']}: {res['status']}{note}",
                   flush=True)
     for group, (name, env, plants) in GROUPS.items():
-        C.compare(scenarios / name, out / group, environment=env, plants=plants, report_only=True)
+        runs = [done[str(out / group / spec.name)] for spec in C.plan(plants)]
+        (out / group).mkdir(parents=True, exist_ok=True)    # (where every run was refused)
+        C.write_report(schema.load(scenarios / name), out / group, C.load_summaries(runs), plants=plants)
     run_sweeps(scenarios, out, jobs)
 
 

@@ -158,7 +158,7 @@ def test_stopped_and_failed_runs_are_recorded_and_the_others_go_on(tmp_path, mon
     assert status == {"analytic-ptetc-periodic": "completed", "analytic-ptetc-fixed": "failed",
                       "analytic-ptetc-relative": "completed", "analytic-baseline-periodic": "stopped"}
     md = (tmp_path / "cmp" / "report.md").read_text()
-    assert "disk full (test)" in md and "left its band" in md
+    assert "disk full (test)" in md and "left its band" in md and "no summary" not in md
     verdicts = {c["claim"]: c["verdict"] for c in report["claims"]["analytic"]}
     assert verdicts["fewer events than static (fixed) triggering"] == "no data"
     assert verdicts["fewer events than periodic triggering"] == "holds"

@@ -150,3 +150,20 @@ def test_as_written_changes_tf_and_the_cap_only():
     a["controller"]["constants"]["Tf_s"] = 1.0
     a["controller"]["gain_cap"] = 0.0
     assert a == b
+
+
+def test_a_refused_run_keeps_its_reason_in_the_compare_report(tmp_path, monkeypatch):
+    """make results writes each compare group's report from its runs' results: the baseline,
+    refused before it writes anything (it takes no broadcast), is 'failed' with the refusal."""
+    scen = short_scenario(tmp_path, "paper.yaml", 0.05,
+                          network="{broadcast: {rate_hz: 100, latency_s: 0.005}}")
+    plants = ("analytic",)
+    monkeypatch.setattr(R, "GROUPS", {"net": (scen.name, None, plants)})
+    monkeypatch.setattr(R, "tasks", lambda scenarios, out: [
+        (C.run_one, (str(scen), spec, str(out / "net" / spec.name), None)) for spec in C.plan(plants)])
+    monkeypatch.setattr(R, "run_sweeps", lambda *a: None)
+    R.run_everything(tmp_path, tmp_path / "out", jobs=2)
+    md = (tmp_path / "out" / "net" / "report.md").read_text()
+    line = next(x for x in md.splitlines() if x.startswith("| [analytic-baseline-periodic]"))
+    assert "failed" in line and "the baseline does not receive its neighbours through the network" in line
+    assert "not a run directory" not in line and "no summary" not in line
