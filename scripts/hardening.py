@@ -816,6 +816,10 @@ def main(argv=None) -> int:
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--only", help="run only the categories containing this text (several: separated by '|')")
     args = ap.parse_args(argv)
+    # Started in the background by a shell without job control, this process ignores SIGINT
+    # and so would every `ptetc` it starts (an ignored signal survives exec): the SIGINT
+    # cases would then see runs that never stop. A handler here is reset to the default in them.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     sys.modules.setdefault("hardening", sys.modules[__name__])     # (its helpers, for the module below)
     from hardening_realism import realism_cases
 
