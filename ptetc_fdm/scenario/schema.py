@@ -388,10 +388,13 @@ class ControllerSpec(_Strict):
 
 
 class Analysis(_Strict):
-    """Bands the tracking errors x_i - x_d must settle into (the summary's settling times)."""
+    """Bands the tracking errors x_i - x_d must settle into (the summary's settling times),
+    and whether a run draws its figures."""
 
     settle_speed_mps: Real = Field(default=0.5, gt=0.0, description="speed settling band, m/s")
     settle_angle_deg: Real = Field(default=0.5, gt=0.0, description="attitude settling band, deg")
+    figures: Flag = Field(default=True, description="draw the run's figures/ (shown in report.html too); "
+                          "false: none, for batches of runs (`ptetc plot RUN` draws them later)")
 
 
 # The sections in their own modules (they build on the types above).
@@ -440,7 +443,8 @@ class Scenario(_Strict):
     disturbances: Disturbance = Field(default=Disturbance(), description="disturbances of eq. (1)")
     triggers: Triggers = Field(default=Triggers(), description="event-trigger rule and thresholds")
     controller: ControllerSpec | None = Field(default=None, description="the controller (needed by `ptetc run`)")
-    analysis: Analysis = Field(default=Analysis(), description="settling bands of the summary")
+    analysis: Analysis = Field(default=Analysis(), description="settling bands of the summary; the "
+                              "run's figures or none")
     wind: Wind | None = Field(default=None, description="wind, gusts and turbulence (docs/wind.md); null: "
                               "still air")
     stop_on_band_exit: Flag = Field(default=True, description="stop the run when a state leaves its band "

@@ -55,15 +55,16 @@ def run_data(kept: Kept) -> RunData:
     return RunData(frame, events)
 
 
-def finish(run: Path, data: RunData) -> dict:
-    """summary.json, figures/ and report.html of the run directory ``run`` (meta.json
-    written) from ``data``; returns the summary."""
+def finish(run: Path, data: RunData, figures: bool = True) -> dict:
+    """summary.json, figures/ (unless ``figures`` is false) and report.html of the run
+    directory ``run`` (meta.json written) from ``data``; returns the summary."""
     from ptetc_fdm.analysis.plots import plot_run_dir
     from ptetc_fdm.analysis.run_html import write_run_html
     from ptetc_fdm.analysis.summary import write_summary
 
     summary = write_summary(run, data)
-    plot_run_dir(run, data=data)
+    if figures:
+        plot_run_dir(run, data=data)
     write_run_html(run, data=data)
     return summary
 
@@ -106,12 +107,12 @@ class Finisher:
     def __exit__(self, *exc):
         self.close()
 
-    def finish(self, run: Path, rows: int, events: tuple) -> dict:
-        """The run's summary, with summary.json, figures/ and report.html written into
-        ``run``: by the child, else here. ``rows``: the rows of ``columns`` filled."""
+    def finish(self, run: Path, rows: int, events: tuple, figures: bool = True) -> dict:
+        """The run's summary, with summary.json, figures/ (``figures``) and report.html
+        written into ``run``: by the child, else here. ``rows``: the rows of ``columns`` filled."""
         if self._pid is not None:
             try:
-                self._to_child.send((str(run), rows, events))
+                self._to_child.send((str(run), rows, events, figures))
                 kind, value = self._from_child.recv()
                 if kind == "done":
                     return value
@@ -119,7 +120,7 @@ class Finisher:
                 pass
             finally:
                 self.close()
-        return finish(Path(run), run_data(Kept(self.columns[:rows], events)))
+        return finish(Path(run), run_data(Kept(self.columns[:rows], events)), figures)
 
     def close(self) -> None:
         """End the child (if it still waits) and reap it."""
@@ -193,9 +194,9 @@ def _child(columns: np.ndarray, orders, replies) -> None:
         except (EOFError, OSError):
             code = 0
             return
-        run, rows, events = message
+        run, rows, events, figures = message
         try:
-            summary = finish(Path(run), run_data(Kept(columns[:rows], events)))
+            summary = finish(Path(run), run_data(Kept(columns[:rows], events)), figures)
         except BaseException as exc:  # noqa: BLE001 - the run's process does it again and raises
             replies.send(("error", f"{type(exc).__name__}: {exc}"))
             return

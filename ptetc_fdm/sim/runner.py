@@ -794,7 +794,8 @@ def run(setup: Setup, out: Path, progress: bool = False, force: bool = False) ->
         try:
             _write_meta(rd.path, _meta(setup, stop))
             # from memory (log.csv is not read back), by the child that imported what it takes
-            summary = finisher.finish(rd.path, rec.kept.columns.shape[0], rec.kept.events)
+            summary = finisher.finish(rd.path, rec.kept.columns.shape[0], rec.kept.events,
+                                      scen.analysis.figures)
         except OSError as exc:      # the logs are complete, the rest is not: meta.json says so
             _write_meta(rd.path, _meta(setup, exc), quiet=True)
             raise _named(exc, rd) from None

@@ -854,7 +854,8 @@ def write_report(scen, out: Path, results: list[dict], wall_s: float | None = No
         for cap, rel in figs:
             L += [f"**{cap}**", "", f"![{cap}]({rel})", ""]
         L += ["Each run's own figure set (states and bands, tracking errors, inter-event times, event counts) "
-              "is in its directory, `<run>/figures/`.", ""]
+              + ("is in its directory, `<run>/figures/`." if scen.analysis.figures else
+                 "is not drawn (the scenario's `analysis.figures` is false): `ptetc plot <run>` draws it."), ""]
     (out / REPORT_FILE).write_text("\n".join(L))
     report = {"scenario": scen.name, "law": law, "law_params": _law_params(results), "runs": [{k: v for k, v in r.items() if k != "summary"} for r in results],
               "claims": claims, "baseline": statement, "figures": [p for _, p in figs]}

@@ -41,6 +41,21 @@ def test_the_child_writes_what_the_run_writes_itself(tmp_path, monkeypatch):
         assert (a / name).read_bytes() == (b / name).read_bytes(), name
 
 
+def test_without_figures_a_run_writes_the_rest_unchanged(tmp_path):
+    """analysis.figures false: no figures/, and report.html without them; the logs and the
+    summary are those of the run with figures."""
+    paper = scenario.load("scenarios/paper.yaml")
+    on = runner.run(runner.build(paper.with_changes(duration_s=0.3), plant="analytic"), tmp_path / "on")
+    off = runner.run(runner.build(paper.with_changes({"duration_s": 0.3, "analysis.figures": False}),
+                                  plant="analytic"), tmp_path / "off")
+    assert off == on
+    assert (tmp_path / "on" / "figures").is_dir() and not (tmp_path / "off" / "figures").exists()
+    for name in ("log.csv", "events.csv", "summary.json"):
+        assert (tmp_path / "on" / name).read_bytes() == (tmp_path / "off" / name).read_bytes(), name
+    assert "data:image/png" in (tmp_path / "on" / "report.html").read_text()
+    assert "data:image/png" not in (tmp_path / "off" / "report.html").read_text()
+
+
 def test_a_failing_child_leaves_the_work_to_the_run(tmp_path, monkeypatch):
     """The child's summary fails (a patch the fork copies, gone here after it): the run
     writes everything itself; the error, here too, is the run's."""
