@@ -322,7 +322,7 @@ class Result:
 
     def save(self, out: str | Path, format: str = "csv") -> Path:
         """Write the run directory ``ptetc run`` writes: log and events tables, meta.json,
-        summary.json and figures/.
+        summary.json and figures/ (none when the scenario's ``analysis.figures`` is false).
 
         Parameters
         ----------
@@ -356,7 +356,8 @@ class Result:
             self.events.to_parquet(out / "events.parquet", index=False)
         (out / "meta.json").write_text(json.dumps(self.meta, indent=2) + "\n")
         (out / SUMMARY_FILE).write_text(json.dumps(self.summary, indent=2) + "\n")
-        self.plot(out / "figures")
+        if self.setup.scenario.analysis.figures:
+            self.plot(out / "figures")
         return out
 
     def plot(self, out: str | Path | None = None) -> list:

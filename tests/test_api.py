@@ -109,22 +109,24 @@ def test_to_pandas_flattens_the_summary_per_uav(analytic):
     assert frames["log"] is analytic.log
 
 
-def test_parquet_holds_the_csv_values(short, analytic, tmp_path):
-    d = analytic.save(tmp_path / "run", format="parquet")
-    assert not (d / "log.csv").exists() and (d / "log.parquet").is_file()
-    pd.testing.assert_frame_equal(pd.read_parquet(d / "log.parquet"), analytic.log, check_exact=True)
-    assert summarize(d) == analytic.summary
-    analytic.save(d)                       # back to CSV: the Parquet tables go
-    assert not (d / "log.parquet").exists() and summarize(d) == analytic.summary
+def test_parquet_holds_the_csv_values(short, tmp_path):
+    """(Without figures but those `ptetc plot` draws of the Parquet run: the tables are the test.)"""
+    res = ptetc_fdm.simulate(short[1].with_changes({"analysis.figures": False}), plant="analytic")
+    d = res.save(tmp_path / "run", format="parquet")
+    assert not (d / "log.csv").exists() and (d / "log.parquet").is_file() and not (d / "figures").exists()
+    pd.testing.assert_frame_equal(pd.read_parquet(d / "log.parquet"), res.log, check_exact=True)
+    assert summarize(d) == res.summary
+    res.save(d)                            # back to CSV: the Parquet tables go
+    assert not (d / "log.parquet").exists() and summarize(d) == res.summary
     out = tmp_path / "cli"
-    assert main(["run", str(short[0]), "--plant", "analytic", "--format", "parquet",
-                 "--out", str(out), "--quiet"]) == 0
+    run = ["run", str(short[0]), "--plant", "analytic", "--format", "parquet", "--out", str(out), "--quiet",
+           "--set", "analysis.figures=false"]
+    assert main(run) == 0
     assert main(["analyze", str(out), "--check"]) == 0
-    assert main(["plot", str(out)]) == 0
+    assert main(["plot", str(out)]) == 0 and (out / "figures" / "states_bands.png").is_file()
     # the run-directory rules of CSV runs (docs/runs.md): a used --out refused, --force replaces
-    again = ["run", str(short[0]), "--plant", "analytic", "--format", "parquet", "--out", str(out), "--quiet"]
-    assert main(again) == 2
-    assert main(again + ["--force"]) == 0 and not list(tmp_path.glob(".cli.*"))
+    assert main(run) == 2
+    assert main(run + ["--force"]) == 0 and not list(tmp_path.glob(".cli.*"))
 
 
 def test_parquet_without_pyarrow_is_one_line(short, tmp_path, monkeypatch, capsys):

@@ -125,7 +125,8 @@ def test_export_quiet_prints_nothing(tmp_path, capfd):
     from ptetc_fdm import api
     from ptetc_fdm.scenario import schema
 
-    scen = schema.load("scenarios/paper.yaml").with_changes({"duration_s": 0.01, "plant": "analytic"})
+    scen = schema.load("scenarios/paper.yaml").with_changes({"duration_s": 0.01, "plant": "analytic",
+                                                             "analysis.figures": False})
     api.run(api.build(scen), tmp_path / "run", progress=False)
     capfd.readouterr()
     assert main(["export", str(tmp_path / "run"), "--format", "csv", "--out", str(tmp_path / "t.csv"),
@@ -211,7 +212,8 @@ def test_leader_follower_refused_with_a_true_reason_and_fixes_that_fly(tmp_path,
     assert "UAV 2 has no leader link" in line and "whatever beta2/beta4" in line
     assert "add it to topology.leader" in line and "band_mapping: agent" in line
     # First fix: every UAV sees the leader.
-    fixed = variant(tmp_path, {"topology.edges": edges, "topology.leader": [1, 2, 3, 4, 5]},
+    fixed = variant(tmp_path, {"topology.edges": edges, "topology.leader": [1, 2, 3, 4, 5],
+                               "analysis": {"figures": False}},
                     base=LEADER_FOLLOWER, name="all.yaml")
     assert main(["run", str(fixed), "--out", str(tmp_path / "all"), "--quiet"]) == 0
     # Second fix: the agent mapping; then the loop gain says what to do, and that flies too.
@@ -222,7 +224,8 @@ def test_leader_follower_refused_with_a_true_reason_and_fixes_that_fly(tmp_path,
     (line,) = errors(capsys)
     assert "UAV 2, 3, 4, 5 without a leader link" in line and "neighbour: none" in line
     flies = variant(tmp_path, {"topology.edges": edges, "controller.band_mapping": "agent",
-                               "controller.neighbour": "none"}, base=LEADER_FOLLOWER, name="none.yaml")
+                               "controller.neighbour": "none", "analysis": {"figures": False}},
+                    base=LEADER_FOLLOWER, name="none.yaml")
     assert main(["run", str(flies), "--out", str(tmp_path / "none"), "--quiet"]) == 0
 
 
@@ -383,7 +386,8 @@ def test_aircraft_option_is_set_aircraft(tmp_path, capsys):
     logs = []
     for option in (["--aircraft", "ptetc_uav_actuated"], ["--set", "aircraft=ptetc_uav_actuated"]):
         out = tmp_path / option[0].strip("-")
-        assert main(["run", "scenarios/minimal.yaml", "--set", "duration_s=0.05", "--out", str(out)] + option) == 0
+        assert main(["run", "scenarios/minimal.yaml", "--set", "duration_s=0.05", "--set", "analysis.figures=false",
+                     "--out", str(out)] + option) == 0
         logs.append((out / "log.csv").read_bytes())
     assert logs[0] == logs[1]
     assert b"Tx_applied_N" in logs[0].splitlines()[0]       # the actuated aircraft's columns
@@ -412,7 +416,8 @@ def test_plot_refuses_a_symlinked_out_as_every_writer_does(tmp_path, capsys):
     from ptetc_fdm import api
     from ptetc_fdm.scenario import schema
 
-    scen = schema.load("scenarios/paper.yaml").with_changes({"duration_s": 0.01, "plant": "analytic"})
+    scen = schema.load("scenarios/paper.yaml").with_changes({"duration_s": 0.01, "plant": "analytic",
+                                                             "analysis.figures": False})
     api.run(api.build(scen), tmp_path / "run", progress=False)
     (tmp_path / "real").mkdir()
     (tmp_path / "link").symlink_to(tmp_path / "real")

@@ -25,7 +25,7 @@ FILES = ("log.csv", "events.csv", "meta.json", "summary.json")
 def base_run(tmp_path_factory) -> dict[str, bytes]:
     """The files of a tiny run (0.2 s, analytic, every 4th step logged), once per session."""
     tmp = tmp_path_factory.mktemp("base")
-    scen = short_scenario(tmp, "paper.yaml", 0.2, log_every=4)
+    scen = short_scenario(tmp, "paper.yaml", 0.2, figures=False, log_every=4)
     assert main(["run", str(scen), "--plant", "analytic", "--out", str(tmp / "run"), "--quiet"]) == 0
     return {name: (tmp / "run" / name).read_bytes() for name in FILES}
 

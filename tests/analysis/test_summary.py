@@ -16,10 +16,14 @@ from ptetc_fdm.cli import main
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def short_scenario(tmp: Path, source: str, seconds: float, **replace) -> Path:
-    """A copy of a scenario file with another duration (and other top-level lines replaced)."""
+def short_scenario(tmp: Path, source: str, seconds: float, figures: bool = True, **replace) -> Path:
+    """A copy of a scenario file with another duration (and other top-level lines replaced);
+    ``figures`` false: its runs draw no figures (where a test does not look at them)."""
     text = (ROOT / "scenarios" / source).read_text()
     text = re.sub(r"(?m)^duration_s:.*$", f"duration_s: {seconds}", text)
+    if not figures:
+        text, n = re.subn(r"(?m)^analysis:[ \t]*$", "analysis:\n  figures: false", text)
+        text += "" if n else "\nanalysis:\n  figures: false\n"
     for key, value in replace.items():
         if re.search(rf"(?m)^{key}:", text):
             text = re.sub(rf"(?m)^{key}:.*$", f"{key}: {value}", text)
@@ -34,9 +38,9 @@ def short_scenario(tmp: Path, source: str, seconds: float, **replace) -> Path:
 def runs(tmp_path_factory):
     """Four small runs: prescribed-time (relative), baseline, a stopped run, log_every 3."""
     tmp = tmp_path_factory.mktemp("runs")
-    paper = short_scenario(tmp, "paper.yaml", 0.3)
-    stop = short_scenario(tmp, "funnel.yaml", 0.3, stop_on_band_exit="true")
-    every = short_scenario(tmp, "paper.yaml", 0.2, log_every=3)
+    paper = short_scenario(tmp, "paper.yaml", 0.3, figures=False)
+    stop = short_scenario(tmp, "funnel.yaml", 0.3, figures=False, stop_on_band_exit="true")
+    every = short_scenario(tmp, "paper.yaml", 0.2, figures=False, log_every=3)
     out = {}
     for name, args, rc in (("ptetc", [str(paper), "--plant", "analytic"], 0),
                            ("baseline", [str(paper), "--plant", "analytic", "--controller", "baseline"], 0),

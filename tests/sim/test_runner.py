@@ -64,7 +64,7 @@ def test_short_run_writes_everything(tmp_path, capsys):
 
 
 def test_trigger_override_periodic_sends_every_step(tmp_path):
-    scen = scenario.load(variant(tmp_path, duration_s=0.2, plant="analytic"))
+    scen = scenario.load(variant(tmp_path, duration_s=0.2, plant="analytic", analysis__figures=False))
     setup = runner.build(scen, trigger="periodic")
     summary = runner.run(setup, tmp_path / "p")
     assert all(u["events"][ch]["count"] == 200 for u in summary["uavs"] for ch in ("thrust", "surfaces"))
@@ -185,7 +185,7 @@ def test_a_signal_at_a_random_step_leaves_a_complete_run(tmp_path, capsys, monke
     k = int(np.random.default_rng(sig * 7 + len(plant)).integers(100, 900))
     signal_at_step(monkeypatch, sig, k)
     before = signal.getsignal(sig)
-    scen = variant(tmp_path, duration_s=1.0, plant=plant)
+    scen = variant(tmp_path, duration_s=1.0, plant=plant, analysis__figures=False)
     out = tmp_path / "run"
     assert main(["run", str(scen), "--out", str(out), "--quiet"]) == 128 + sig
     assert signal.getsignal(sig) is before
@@ -241,7 +241,7 @@ def test_sigterm_from_outside_and_kill_9(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert err == [f"ptetc: error: {part}: {INCOMPLETE}"] * 2 + \
         [f"ptetc: error: {tmp_path / 'killed'}: no such run directory"]
-    short = variant(tmp_path, "short.yaml", duration_s=0.1, plant="analytic")
+    short = variant(tmp_path, "short.yaml", duration_s=0.1, plant="analytic", analysis__figures=False)
     assert main(["run", str(short), "--out", str(tmp_path / "killed"), "--quiet", "--force"]) == 0
     assert not part.exists()
     assert_complete_run(tmp_path / "killed", "completed")
@@ -322,7 +322,8 @@ def test_disk_full_after_the_logs_says_so_in_meta_json(tmp_path, capsys, monkeyp
 def test_a_run_under_wind_writes_wind_csv_and_repeats(tmp_path, plant):
     """wind.csv only under wind; same seed, same bytes; airspeed is the log's V_mps."""
     still = tmp_path / "still"
-    runner.run(runner.build(scenario.load(variant(tmp_path, duration_s=0.2, plant=plant))), still)
+    runner.run(runner.build(scenario.load(variant(tmp_path, duration_s=0.2, plant=plant,
+                                                  analysis__figures=False))), still)
     assert not (still / "wind.csv").exists()
     windy = variant(tmp_path, "w.yaml", duration_s=0.2, plant=plant,
                     wind={"steady_ned_mps": [0.0, 5.0, 0.0], "turbulence": {"severity": "moderate"}})
@@ -341,7 +342,7 @@ def test_a_run_under_wind_writes_wind_csv_and_repeats(tmp_path, plant):
 
 
 def test_force_replaces_a_run_under_wind(tmp_path):
-    windy = scenario.load(variant(tmp_path, "w.yaml", duration_s=0.05, plant="analytic",
+    windy = scenario.load(variant(tmp_path, "w.yaml", duration_s=0.05, plant="analytic", analysis__figures=False,
                                   wind={"steady_ned_mps": [0.0, 5.0, 0.0]}))
     runner.run(runner.build(windy), tmp_path / "a")
     runner.run(runner.build(windy), tmp_path / "a", force=True)

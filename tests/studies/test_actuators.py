@@ -23,7 +23,7 @@ def out(tmp_path_factory):
     """results/actuators with the analytic runs of 0.3 s, and the two actuator cross-checks of 0.2 s."""
     tmp = tmp_path_factory.mktemp("limits")
     out = tmp / "results"
-    short_scenario(tmp, "paper.yaml", 0.3).rename(tmp / "paper.yaml")
+    short_scenario(tmp, "paper.yaml", 0.3, figures=False).rename(tmp / "paper.yaml")
     for fn, args in A.tasks(tmp, out / R.LIMITS_DIR):
         if args[1].plant == "analytic":
             assert fn(*args)["status"] == "completed"

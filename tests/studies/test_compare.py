@@ -20,7 +20,7 @@ from tests.analysis.test_summary import short_scenario
 def full(tmp_path_factory):
     """The paper scenario, 1 s, both plants, two processes (the CLI)."""
     tmp = tmp_path_factory.mktemp("compare")
-    scen = short_scenario(tmp, "paper.yaml", 1.0)
+    scen = short_scenario(tmp, "paper.yaml", 1.0, figures=False)      # (the compare's own figures are drawn)
     out = tmp / "cmp"
     assert main(["compare", str(scen), "--out", str(out), "--quiet"]) == 0
     return out

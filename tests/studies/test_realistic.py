@@ -44,7 +44,8 @@ def test_short_realistic_runs(tmp_path):
     seed same bytes, other seed other noise."""
     text = (Path("scenarios") / R.SCENARIO).read_text()
     for old, new in (("duration_s: 40.0", "duration_s: 0.15"), ("{t_s: 30.0,", "{t_s: 0.03,"),
-                     ("from_s: 20.0, to_s: 22.0", "from_s: 0.01, to_s: 0.02")):
+                     ("from_s: 20.0, to_s: 22.0", "from_s: 0.01, to_s: 0.02"),
+                     ("\nanalysis:\n", "\nanalysis:\n  figures: false\n")):
         assert old in text
         text = text.replace(old, new)
     scen_dir = tmp_path / "scenarios"

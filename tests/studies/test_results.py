@@ -25,7 +25,7 @@ def out(tmp_path_factory):
     0.2 s cross-check (the layout make results writes)."""
     tmp = tmp_path_factory.mktemp("results")
     out = tmp / "results"
-    C.compare(short_scenario(tmp, "paper.yaml", 0.2), out / "paper-matched", jobs=1,
+    C.compare(short_scenario(tmp, "paper.yaml", 0.2, figures=False), out / "paper-matched", jobs=1,
               plants=("analytic",), progress=False)
     X.crosscheck(schema.load(short_scenario(tmp, "crosscheck.yaml", 0.2)), out / "crosscheck-matched",
                  plot=False)
@@ -155,7 +155,7 @@ def test_as_written_changes_tf_and_the_cap_only():
 def test_a_refused_run_keeps_its_reason_in_the_compare_report(tmp_path, monkeypatch):
     """make results writes each compare group's report from its runs' results: the baseline,
     refused before it writes anything (it takes no broadcast), is 'failed' with the refusal."""
-    scen = short_scenario(tmp_path, "paper.yaml", 0.05,
+    scen = short_scenario(tmp_path, "paper.yaml", 0.05, figures=False,
                           network="{broadcast: {rate_hz: 100, latency_s: 0.005}}")
     plants = ("analytic",)
     monkeypatch.setattr(R, "GROUPS", {"net": (scen.name, None, plants)})
